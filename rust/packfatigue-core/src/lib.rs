@@ -12,6 +12,7 @@ pub mod error;
 pub mod fe;
 pub mod fe_error;
 pub mod lti;
+pub mod lti_kernel;
 pub mod modal;
 pub mod rainflow;
 

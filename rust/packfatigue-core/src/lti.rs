@@ -35,6 +35,8 @@ use std::fmt;
 use faer::linalg::matmul::matmul;
 use faer::prelude::*;
 use faer::Accum;
+
+use crate::lti_kernel::ModalPath;
 /// The matrix views of the API, re-exported so that callers need not
 /// depend on faer themselves.
 pub use faer::{Mat, MatMut, MatRef};
@@ -342,6 +344,41 @@ pub struct DiscreteSystem {
     d_xi: Mat<f64>,
     method: Method,
     eigenvalues: Vec<(f64, f64)>,
+    /// Uncoupled modes: the SIMD kernel stepping the true state.
+    modal: Option<Box<ModalKernel>>,
+}
+
+/// The modal kernel with its output matrices: `y = C x + D u` on the
+/// kernel's padded state (`C` padded with zero columns).
+#[derive(Clone, Debug)]
+struct ModalKernel {
+    path: ModalPath,
+    c_pad: Mat<f64>,
+    d: Mat<f64>,
+}
+
+impl ModalKernel {
+    /// `c` is `(p, 2 nm)` on `[q, q']`, `d` is `(p, m)`.
+    fn new(path: ModalPath, c: MatRef<'_, f64>, d: Mat<f64>) -> Self {
+        let (nm, nmp) = (path.nm, path.nmp);
+        let mut c_pad = Mat::<f64>::zeros(c.nrows(), 2 * nmp);
+        for i in 0..c.nrows() {
+            for j in 0..nm {
+                c_pad[(i, j)] = c[(i, j)];
+                c_pad[(i, nmp + j)] = c[(i, nm + j)];
+            }
+        }
+        Self { path, c_pad, d }
+    }
+
+    /// Offset in the padded state of user state `r` (`q` rows then `q'`).
+    fn offset(&self, r: usize) -> usize {
+        if r < self.path.nm {
+            r
+        } else {
+            self.path.nmp + r - self.path.nm
+        }
+    }
 }
 
 fn check_finite(what: &'static str, a: MatRef<'_, f64>) -> Result<(), LtiError> {
@@ -379,8 +416,9 @@ fn discretise_blocks(
     b_int: MatRef<'_, f64>,
     h: f64,
     balance: bool,
-) -> (Transition, Mat<f64>, Mat<f64>) {
+) -> (Transition, Mat<f64>, Mat<f64>, Vec<[f64; 8]>) {
     let n2 = blocks2.len();
+    let mut coeffs = Vec::with_capacity(n2);
     let n = 2 * n2 + real.len();
     let m = b_int.ncols();
     let mut h_in = Mat::<f64>::zeros(n, m);
@@ -418,6 +456,17 @@ fn discretise_blocks(
         p12[j] = phi[(0, 1)];
         p21[j] = phi[(1, 0)];
         p22[j] = phi[(1, 1)];
+        // the modal kernel's coefficients: the force enters the second row
+        coeffs.push([
+            phi[(0, 0)],
+            phi[(0, 1)],
+            phi[(1, 0)],
+            phi[(1, 1)],
+            ga[(0, 1)],
+            ga[(1, 1)],
+            gbb[(0, 1)],
+            gbb[(1, 1)],
+        ]);
         // H_blk = (Phi Gb + Ga) B_blk, Gb_blk = Gb B_blk
         let hh = Mat::from_fn(2, 2, |r, c| {
             phi[(r, 0)] * gbb[(0, c)] + phi[(r, 1)] * gbb[(1, c)] + ga[(r, c)]
@@ -455,6 +504,7 @@ fn discretise_blocks(
         },
         h_in,
         gb,
+        coeffs,
     )
 }
 
@@ -527,8 +577,13 @@ impl DiscreteSystem {
             .map(|(&w, &z)| [0.0, 1.0, -w * w, -2.0 * z * w])
             .collect();
         let b_int = Mat::from_fn(n, m, |i, k| if i >= nm { modal_input[(i - nm, k)] } else { 0.0 });
-        let (transition, h_in, gb) = discretise_blocks(&blocks, &[], b_int.as_ref(), h, true);
+        let (transition, h_in, gb, coeffs) = discretise_blocks(&blocks, &[], b_int.as_ref(), h, true);
         let c_int = Mat::from_fn(c.nrows(), n, |i, j| c[(i, j)]);
+        let kernel = ModalKernel::new(
+            ModalPath::new(&coeffs, m, |j, k| modal_input[(j, k)]),
+            c_int.as_ref(),
+            Mat::from_fn(d.nrows(), d.ncols(), |i, j| d[(i, j)]),
+        );
         let (c, d_xi) = output_matrices(c_int, d, &gb);
         let mut eigenvalues = Vec::with_capacity(n);
         for (&w, &z) in omega.iter().zip(zeta) {
@@ -555,6 +610,7 @@ impl DiscreteSystem {
             d_xi,
             method: Method::Modal,
             eigenvalues,
+            modal: Some(Box::new(kernel)),
         })
     }
 
@@ -707,7 +763,7 @@ impl DiscreteSystem {
                 })
                 .collect();
             let real: Vec<f64> = reals.iter().map(|&col| s[col].re).collect();
-            let (transition, h_in, gb) = discretise_blocks(&blocks, &real, b_int.as_ref(), h, false);
+            let (transition, h_in, gb, _) = discretise_blocks(&blocks, &real, b_int.as_ref(), h, false);
             let c_int = mul(c, t.as_ref());
             let (c, d_xi) = output_matrices(c_int, d, &gb);
             Ok(Self {
@@ -723,6 +779,7 @@ impl DiscreteSystem {
                 d_xi,
                 method: Method::ComplexModal { condition },
                 eigenvalues,
+                modal: None,
             })
         } else {
             let (phi, ga, gb) = foh_discretise(a, b, h);
@@ -749,6 +806,7 @@ impl DiscreteSystem {
                 d_xi,
                 method: Method::Full { condition },
                 eigenvalues,
+                modal: None,
             })
         }
     }
@@ -899,6 +957,15 @@ impl DiscreteSystem {
             },
             method: self.method,
             eigenvalues: Vec::new(),
+            modal: self.modal.as_ref().map(|k| {
+                let c_user = Mat::from_fn(self.p, np, |o, i| self.c[(o, rows[i])]);
+                let d = if with_feedthrough {
+                    k.d.clone()
+                } else {
+                    Mat::zeros(self.p, self.m)
+                };
+                Box::new(ModalKernel::new(k.path.subset(&blk), c_user.as_ref(), d))
+            }),
         }
     }
 }
@@ -962,8 +1029,11 @@ impl Integrator {
                         }
                     }
                     let px0: Vec<f64> = rows.iter().map(|&r| x0_int[r]).collect();
+                    // a part is stepped whole (never split again)
+                    let mut integ = Integrator::new(sub, Some(&px0), pkeep)?;
+                    integ.parts.clear();
                     parts.push(Part {
-                        integ: Integrator::new(sub, Some(&px0), pkeep)?,
+                        integ,
                         rows: rows.clone(),
                         keep_pos,
                     });
@@ -1014,6 +1084,10 @@ impl Integrator {
         }
         if !self.started {
             return self.sys.to_user(&self.x0_int);
+        }
+        if self.sys.modal.is_some() {
+            // the modal kernel keeps the true state
+            return self.xi.clone();
         }
         let mut x = self.xi.clone();
         for (i, xi) in x.iter_mut().enumerate() {
@@ -1090,6 +1164,10 @@ impl Integrator {
 
     /// The chunked stepping loop (arguments checked by the caller).
     fn step_chunks(&mut self, u: MatRef<'_, f64>, mut y: MatMut<'_, f64>, mut states: Vec<MatMut<'_, f64>>) {
+        if self.sys.modal.is_some() {
+            self.step_modal(u, y, states);
+            return;
+        }
         let (n, m, p) = (self.sys.n, self.sys.m, self.sys.p);
         let len = u.ncols();
         let mut ubuf = vec![0.0; m * self.chunk.min(len)];
@@ -1217,6 +1295,110 @@ impl Integrator {
 }
 
 impl Integrator {
+    /// The stepping loop of uncoupled modes: the SIMD kernel on the true
+    /// state, `self.xi` holding `x` (not `xi`) between calls. Without
+    /// outputs, the kept states are written by the kernel straight into
+    /// their rows; with outputs, all states of a chunk go to a scratch first.
+    fn step_modal(&mut self, u: MatRef<'_, f64>, mut y: MatMut<'_, f64>, mut states: Vec<MatMut<'_, f64>>) {
+        let Some(kern) = self.sys.modal.as_deref() else {
+            unreachable!("step_modal is only called for the modal kernel")
+        };
+        let mp = &kern.path;
+        let (nm, nmp, m, p) = (mp.nm, mp.nmp, self.sys.m, self.sys.p);
+        let len = u.ncols();
+        const CHUNK: usize = 256;
+        let mut ubuf = vec![0.0; m * CHUNK.min(len).max(1)];
+        let mut sbuf = vec![0.0; 2 * nmp * CHUNK.min(len).max(1)];
+        let mut x = vec![0.0; 2 * nmp];
+        let mut fp = vec![0.0; nmp];
+        let src = if self.started { &self.xi } else { &self.x0_int };
+        x[..nm].copy_from_slice(&src[..nm]);
+        x[nmp..nmp + nm].copy_from_slice(&src[nm..2 * nm]);
+        if self.started {
+            mp.forces(&self.u_prev, &mut fp);
+        }
+        let offsets: Vec<usize> = self.keep.iter().map(|&r| kern.offset(r)).collect();
+        let v_kept = offsets.iter().any(|&o| o >= nmp);
+        let mut start = 0;
+        while start < len {
+            let kc = CHUNK.min(len - start);
+            let uc = u.subcols(start, kc);
+            let ub = &mut ubuf[..m * kc];
+            for (j, col) in ub.chunks_exact_mut(m.max(1)).enumerate().take(kc) {
+                for (k, v) in col.iter_mut().enumerate() {
+                    *v = uc[(k, j)];
+                }
+            }
+            // the kept rows of this chunk, when all are contiguous
+            let mut dest: Vec<Option<&mut [f64]>> = states
+                .iter_mut()
+                .map(|st| {
+                    st.rb_mut()
+                        .subcols_mut(start, kc)
+                        .try_as_row_major_mut()
+                        .map(|v| v.row_mut(0).as_slice_mut())
+                })
+                .collect();
+            let direct = p == 0 && dest.iter().all(|d| d.is_some());
+            let first = !self.started;
+            let i0 = usize::from(first);
+            let sb = &mut sbuf[..2 * nmp * kc];
+            let mut rows: Vec<&mut [f64]> = sb.chunks_exact_mut(kc).collect();
+            if first {
+                // the first sample is the initial state itself
+                for (r, row) in rows.iter_mut().enumerate() {
+                    row[0] = x[r];
+                }
+                mp.forces(&ub[..m], &mut fp);
+                self.started = true;
+            }
+            let mut rows: Vec<&mut [f64]> = rows.into_iter().map(|r| &mut r[i0..]).collect();
+            if direct {
+                for (d, &off) in dest.iter_mut().zip(&offsets) {
+                    if let Some(d) = d.take() {
+                        if first {
+                            d[0] = x[off];
+                        }
+                        rows[off] = &mut d[i0..];
+                    }
+                }
+            }
+            let (q_rows, v_rows) = rows.split_at_mut(nmp);
+            let v_rows = (!direct || v_kept).then_some(v_rows);
+            mp.run(&ub[i0 * m..], kc - i0, &mut x, &mut fp, q_rows, v_rows);
+            drop(rows);
+            if !direct {
+                let sm = MatRef::from_row_major_slice(&sbuf[..2 * nmp * kc], 2 * nmp, kc);
+                let mut yc = y.rb_mut().subcols_mut(start, kc);
+                if p > 0 {
+                    matmul(yc.rb_mut(), Accum::Replace, kern.c_pad.as_ref(), sm, 1.0, Par::Seq);
+                    if m > 0 {
+                        matmul(yc.rb_mut(), Accum::Add, kern.d.as_ref(), uc, 1.0, Par::Seq);
+                    }
+                }
+                drop(dest);
+                for (st, &off) in states.iter_mut().zip(&offsets) {
+                    let srow = &sbuf[off * kc..(off + 1) * kc];
+                    let mut sc = st.rb_mut().subcols_mut(start, kc);
+                    match sc.rb_mut().try_as_row_major_mut() {
+                        Some(v) => v.row_mut(0).as_slice_mut().copy_from_slice(srow),
+                        None => {
+                            for (j, &v) in srow.iter().enumerate() {
+                                sc[(0, j)] = v;
+                            }
+                        }
+                    }
+                }
+            }
+            for k in 0..m {
+                self.u_prev[k] = uc[(k, kc - 1)];
+            }
+            start += kc;
+        }
+        self.xi[..nm].copy_from_slice(&x[..nm]);
+        self.xi[nm..2 * nm].copy_from_slice(&x[nmp..nmp + nm]);
+    }
+
     /// `push` of a split integrator: each group steps the whole input, the
     /// second writes its share of the outputs into a scratch that is added
     /// afterwards (always in this order).

@@ -178,3 +178,137 @@ fn a_defective_matrix_is_stepped_in_full() {
         .collect();
     assert!(rel_err(&y, &want) < 1e-12);
 }
+
+/// A deterministic pseudo-random value in [-0.5, 0.5).
+fn noise(i: u64, seed: u64) -> f64 {
+    let mut z = i.wrapping_add(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+}
+
+/// The FOH matrices of an underdamped mode `q'' + 2 z w q' + w^2 q = f` in
+/// closed form (no matrix exponential): `Phi = e^{A h}`,
+/// `S = int_0^h e^{A t} dt = A^-1 (Phi - I)`, `G0 = S b`,
+/// `G1 = (S - A^-1 Phi + A^-1 S / h) b` (by parts), `Ga = G0 - G1`, `Gb = G1`,
+/// with `b = (0, 1)`.
+fn closed_form_foh(w: f64, z: f64, h: f64) -> ([[f64; 2]; 2], [f64; 2], [f64; 2]) {
+    let wd = w * (1.0 - z * z).sqrt();
+    let (e, c, sn) = ((-z * w * h).exp(), (wd * h).cos(), (wd * h).sin());
+    let phi = [
+        [e * (c + z * w / wd * sn), e * sn / wd],
+        [-e * w * w * sn / wd, e * (c - z * w / wd * sn)],
+    ];
+    let ainv = [[-2.0 * z / w, -1.0 / (w * w)], [1.0, 0.0]];
+    let mm = |a: [[f64; 2]; 2], b: [[f64; 2]; 2]| -> [[f64; 2]; 2] {
+        std::array::from_fn(|r| std::array::from_fn(|k| a[r][0] * b[0][k] + a[r][1] * b[1][k]))
+    };
+    let phi_m_i = [[phi[0][0] - 1.0, phi[0][1]], [phi[1][0], phi[1][1] - 1.0]];
+    let s = mm(ainv, phi_m_i);
+    let a_phi = mm(ainv, phi);
+    let a_s = mm(ainv, s);
+    // second column (b = e_2)
+    let g0 = [s[0][1], s[1][1]];
+    let g1 = [
+        s[0][1] - a_phi[0][1] + a_s[0][1] / h,
+        s[1][1] - a_phi[1][1] + a_s[1][1] / h,
+    ];
+    (phi, [g0[0] - g1[0], g0[1] - g1[1]], g1)
+}
+
+/// `nm` modes between 3 and 400 Hz, `m` inputs.
+fn random_modes(nm: usize, m: usize, seed: u64) -> (Vec<f64>, Vec<f64>, Mat<f64>) {
+    let w: Vec<f64> = (0..nm)
+        .map(|j| 2.0 * std::f64::consts::PI * (3.0 + 400.0 * (noise(j as u64, seed) + 0.5)))
+        .collect();
+    let z: Vec<f64> = (0..nm)
+        .map(|j| 0.002 + 0.3 * (noise(1000 + j as u64, seed) + 0.5))
+        .collect();
+    let l = Mat::from_fn(nm, m, |j, k| noise(2000 + (j * m + k) as u64, seed));
+    (w, z, l)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// The AVX2 and the portable copy of the modal kernel give the same
+    /// bits, for any number of modes, inputs and samples (tails included).
+    #[test]
+    fn modal_kernel_copies_agree_to_the_bit(nm in 1usize..21, m in 0usize..6, len in 1usize..40, seed in 0u64..1000) {
+        let coeffs: Vec<[f64; 8]> = (0..nm)
+            .map(|j| std::array::from_fn(|c| noise((j * 8 + c) as u64, seed)))
+            .collect();
+        let l: Vec<f64> = (0..nm * m).map(|i| noise(500 + i as u64, seed)).collect();
+        let u: Vec<f64> = (0..m * len).map(|i| noise(900 + i as u64, seed)).collect();
+        let (a, b) = packfatigue_core::lti_kernel::run_both_for_tests(&coeffs, &l, m, &u);
+        prop_assert_eq!(a.len(), if m == 0 { 0 } else { 2 * nm * len });
+        for (x, y) in a.iter().zip(&b) {
+            prop_assert_eq!(x.to_bits(), y.to_bits());
+        }
+    }
+
+    /// Uncoupled modes (split into two groups from 8 modes on) against a
+    /// plain per-mode recursion on the closed-form FOH matrices of each
+    /// mode: modal coordinates and velocities, from a non-zero start, in
+    /// chunks. The kept states written straight into their rows (no
+    /// outputs) and through the scratch (with outputs) agree to the bit.
+    #[test]
+    fn modal_path_matches_a_plain_recursion(nm in 1usize..19, m in 1usize..5, split in 1usize..120, seed in 0u64..1000) {
+        let n = 121;
+        let h = 5e-4;
+        let (w, z, l) = random_modes(nm, m, seed);
+        let u: Vec<f64> = (0..m * n).map(|i| noise(7000 + i as u64, seed)).collect();
+        let x0: Vec<f64> = (0..2 * nm).map(|i| 1e-3 * noise(8000 + i as u64, seed)).collect();
+        // the reference: x_{k+1} = Phi x_k + ga f_k + gb f_{k+1}
+        let mut reference = vec![0.0; 2 * nm * n];
+        for j in 0..nm {
+            let (phi, ga, gb) = closed_form_foh(w[j], z[j], h);
+            let f = |k: usize| (0..m).map(|i| l[(j, i)] * u[i * n + k]).sum::<f64>();
+            let (mut q, mut v) = (x0[j], x0[nm + j]);
+            for k in 0..n {
+                if k > 0 {
+                    let (fp, fc) = (f(k - 1), f(k));
+                    let qn = phi[0][0] * q + phi[0][1] * v + ga[0] * fp + gb[0] * fc;
+                    let vn = phi[1][0] * q + phi[1][1] * v + ga[1] * fp + gb[1] * fc;
+                    (q, v) = (qn, vn);
+                }
+                reference[j * n + k] = q;
+                reference[(nm + j) * n + k] = v;
+            }
+        }
+        let keep: Vec<usize> = (0..2 * nm).collect();
+        let run = |p: usize| {
+            let c = Mat::from_fn(p, 2 * nm, |o, s| noise(9000 + (o * 2 * nm + s) as u64, seed));
+            let d = Mat::<f64>::zeros(p, m);
+            let sys = DiscreteSystem::modal(&w, &z, l.as_ref(), c.as_ref(), d.as_ref(), h).unwrap();
+            let mut integ = Integrator::new(sys, Some(&x0), keep.clone()).unwrap();
+            let mut y = vec![0.0; p * n];
+            let mut s = vec![0.0; 2 * nm * n];
+            let mut start = 0;
+            for len in [split, n - split] {
+                let ur = MatRef::from_row_major_slice_with_stride(&u[start..], m, len, n);
+                let yr = if p == 0 {
+                    MatMut::from_row_major_slice_mut(&mut y[..], 0, len)
+                } else {
+                    rows_mut(&mut y[start..], p, len, n)
+                };
+                let sr = rows_mut(&mut s[start..], 2 * nm, len, n);
+                integ.push(ur, yr, Some(sr)).unwrap();
+                start += len;
+            }
+            (s, integ.state())
+        };
+        let (direct, state) = run(0);
+        let (scratch, _) = run(2);
+        for r in 0..2 * nm {
+            let row = &direct[r * n..(r + 1) * n];
+            let want = &reference[r * n..(r + 1) * n];
+            prop_assert!(rel_err(row, want) < 1e-10, "state {} off by {:e}", r, rel_err(row, want));
+            prop_assert!((state[r] - row[n - 1]).abs() <= 1e-14 * row[n - 1].abs().max(1e-300), "state {} {} vs row end {}", r, state[r], row[n - 1]);
+        }
+        for (a, b) in direct.iter().zip(&scratch) {
+            prop_assert_eq!(a.to_bits(), b.to_bits());
+        }
+    }
+}

@@ -2,7 +2,7 @@
 //! arrays (the Python layer makes them so); every build and step runs
 //! without the GIL.
 
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use packfatigue_core::lti::{DiscreteSystem, Integrator, LtiError, MatMut, MatRef, MethodChoice};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -22,11 +22,6 @@ fn mat<'a>(a: &'a PyReadonlyArray2<'_, f64>) -> PyResult<MatRef<'a, f64>> {
     let shape = a.shape();
     let (r, c) = (shape[0], shape[1]);
     Ok(MatRef::from_row_major_slice(a.as_slice()?, r, c))
-}
-
-fn to_py2<'py>(py: Python<'py>, v: Vec<f64>, r: usize, c: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let a = numpy::ndarray::Array2::from_shape_vec((r, c), v).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    Ok(a.into_pyarray(py))
 }
 
 /// An exactly discretised LTI system with its state, stepped through input
@@ -108,14 +103,22 @@ impl PyLtiIntegrator {
         let p = self.integ.system().n_outputs();
         let nk = self.integ.n_kept();
         let integ = &mut self.integ;
-        let (y, s) = detach(py, move || {
-            let mut y = vec![0.0; p * len];
-            let mut s = vec![0.0; nk * len];
-            let yv = MatMut::from_row_major_slice_mut(&mut y, p, len);
-            let sv = (nk > 0).then(|| MatMut::from_row_major_slice_mut(&mut s, nk, len));
-            integ.push(ur, yv, sv).map(|_| (y, s))
-        })?;
-        Ok((to_py2(py, y, p, len)?, to_py2(py, s, nk, len)?))
+        // numpy allocates the results (large ones on huge pages), so the
+        // kernel's first writes do not fault page by page
+        let y = PyArray2::<f64>::zeros(py, [p, len], false);
+        let s = PyArray2::<f64>::zeros(py, [nk, len], false);
+        {
+            let mut yw = y.readwrite();
+            let mut sw = s.readwrite();
+            let ys = yw.as_slice_mut()?;
+            let ss = sw.as_slice_mut()?;
+            detach(py, move || {
+                let yv = MatMut::from_row_major_slice_mut(ys, p, len);
+                let sv = (nk > 0).then(|| MatMut::from_row_major_slice_mut(ss, nk, len));
+                integ.push(ur, yv, sv)
+            })?;
+        }
+        Ok((y, s))
     }
 
     /// The state at the last sample pushed (the initial state before).
