@@ -271,9 +271,56 @@ def test_any_stable_system_matches_lsim(sys, method):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", SampleRateWarning)
         r = pf.simulate_lti(a, b, c, d, u, fs_hz=1 / dt, x0=x0, method=method, return_states=True)
+    xref = np.asarray(xref).reshape(u.shape[1], -1).T
     assert r.outputs.shape == yref.shape
-    assert rel(r.outputs, yref) < 1e-9, (r.method, r.condition)
-    assert rel(r.states, np.asarray(xref).reshape(u.shape[1], -1).T) < 1e-9
+    if rel(r.outputs, yref) >= 1e-9 or rel(r.states, xref) >= 1e-9:
+        # lsim itself is not exact: for stiff or badly scaled A (entries of
+        # 1e5 from a random basis) the rounding of any double-precision
+        # discretisation reaches 1e-9. Then both are judged against the FOH
+        # solution in 50-digit arithmetic: packfatigue must be within 1e-9
+        # of it, or at least as close as lsim (to a factor of 2).
+        y_hp, x_hp = foh_reference_mp(a, b, c, d, u, dt, x0)
+        ours = max(rel(r.outputs, y_hp), rel(r.states, x_hp))
+        peer = max(rel(yref, y_hp), rel(xref, x_hp))
+        assert ours < max(1e-9, 2 * peer), (r.method, r.condition, ours, peer)
+
+
+def foh_reference_mp(a, b, c, d, u, dt, x0, dps=50):
+    """The exact first-order-hold recursion in `dps`-digit arithmetic:
+    Phi, G0 and G1 from the Van Loan block exponential
+    [[A h, B h, 0], [0, 0, I], [0, 0, 0]], then
+    x_{k+1} = Phi x_k + (G0 - G1) u_k + G1 u_{k+1}, y = C x + D u."""
+    import mpmath as mp
+
+    with mp.workdps(dps):
+        n, m = b.shape
+        big = mp.zeros(n + 2 * m, n + 2 * m)
+        for i in range(n):
+            for j in range(n):
+                big[i, j] = mp.mpf(a[i, j]) * dt
+            for k in range(m):
+                big[i, n + k] = mp.mpf(b[i, k]) * dt
+        for k in range(m):
+            big[n + k, n + m + k] = 1
+        e = mp.expm(big)
+        phi = e[:n, :n]
+        g0 = e[:n, n:n + m]
+        g1 = e[:n, n + m:n + 2 * m]
+        ga = g0 - g1
+        x = mp.matrix([mp.mpf(v) for v in (np.zeros(n) if x0 is None else x0)])
+        cm, dm = mp.matrix(c.tolist()), mp.matrix(d.tolist())
+        ns = u.shape[1]
+        ys, xs = np.zeros((c.shape[0], ns)), np.zeros((n, ns))
+        uk = mp.matrix(u[:, 0].tolist())
+        for k in range(ns):
+            if k:
+                un = mp.matrix(u[:, k].tolist())
+                x = phi * x + ga * uk + g1 * un
+                uk = un
+            y = cm * x + dm * uk
+            xs[:, k] = [float(v) for v in x]
+            ys[:, k] = [float(v) for v in y]
+        return ys, xs
 
 
 def test_the_choice_is_automatic_and_reported():

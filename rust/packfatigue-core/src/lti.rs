@@ -36,7 +36,7 @@ use faer::linalg::matmul::matmul;
 use faer::prelude::*;
 use faer::Accum;
 
-use crate::lti_kernel::ModalPath;
+use crate::lti_kernel::{BlockPath, ModalPath};
 /// The matrix views of the API, re-exported so that callers need not
 /// depend on faer themselves.
 pub use faer::{Mat, MatMut, MatRef};
@@ -881,6 +881,70 @@ pub struct Integrator {
     /// for long inputs). The split depends on the system only, never on the
     /// number of threads or the input length, so the numbers do not either.
     parts: Vec<Part>,
+    /// Block transitions without kept states: the SIMD block kernel.
+    blocks: Option<Box<BlockKernel>>,
+}
+
+/// The block kernel of a [`Transition::Blocks`] system with its output
+/// matrices on the kernel's padded state.
+#[derive(Clone, Debug)]
+struct BlockKernel {
+    path: BlockPath,
+    /// Padded slot of each internal row.
+    slot: Vec<usize>,
+    /// `C T` with zero columns for the padding, `(p, 2 nbp)`.
+    c_pad: Mat<f64>,
+}
+
+impl BlockKernel {
+    fn new(sys: &DiscreteSystem) -> Option<Self> {
+        let Transition::Blocks {
+            n2,
+            p11,
+            p12,
+            p21,
+            p22,
+            real,
+        } = &sys.transition
+        else {
+            return None;
+        };
+        let (n2, nr, m) = (*n2, real.len(), sys.m);
+        // conjugate pairs, then the real eigenvalues two to a block
+        let mut blocks: Vec<[f64; 4]> = (0..n2).map(|j| [p11[j], p12[j], p21[j], p22[j]]).collect();
+        let mut rows_a: Vec<usize> = (0..n2).collect();
+        let mut rows_b: Vec<Option<usize>> = (0..n2).map(|j| Some(n2 + j)).collect();
+        for pair in (0..nr).collect::<Vec<_>>().chunks(2) {
+            let second = pair.get(1).copied();
+            blocks.push([real[pair[0]], 0.0, 0.0, second.map_or(0.0, |i| real[i])]);
+            rows_a.push(2 * n2 + pair[0]);
+            rows_b.push(second.map(|i| 2 * n2 + i));
+        }
+        let h = &sys.h_in;
+        let path = BlockPath::new(
+            &blocks,
+            m,
+            |j, k| h[(rows_a[j], k)],
+            |j, k| rows_b[j].map_or(0.0, |r| h[(r, k)]),
+        );
+        let nbp = path.nbp;
+        let mut slot = vec![0; sys.n];
+        for (j, &r) in rows_a.iter().enumerate() {
+            slot[r] = j;
+        }
+        for (j, r) in rows_b.iter().enumerate() {
+            if let Some(r) = *r {
+                slot[r] = nbp + j;
+            }
+        }
+        let mut c_pad = Mat::<f64>::zeros(sys.p, 2 * nbp);
+        for i in 0..sys.p {
+            for (r, &sl) in slot.iter().enumerate() {
+                c_pad[(i, sl)] = sys.c[(i, r)];
+            }
+        }
+        Some(Self { path, slot, c_pad })
+    }
 }
 
 /// One group of modes of a split [`Integrator`].
@@ -1040,8 +1104,14 @@ impl Integrator {
                 }
             }
         }
+        let blocks = if keep.is_empty() && sys.modal.is_none() {
+            BlockKernel::new(&sys).map(Box::new)
+        } else {
+            None
+        };
         Ok(Self {
             parts,
+            blocks,
             xi: vec![0.0; n],
             u_prev: vec![0.0; sys.m],
             x0_int,
@@ -1130,7 +1200,7 @@ impl Integrator {
             return Err(LtiError::Internal("states are kept but no buffer was given".into()));
         }
         // refuse bad samples before touching the state
-        if !u.is_all_finite() {
+        if !all_finite(u) {
             for j in 0..len {
                 for i in 0..m {
                     let v = u[(i, j)];
@@ -1168,6 +1238,10 @@ impl Integrator {
             self.step_modal(u, y, states);
             return;
         }
+        if self.blocks.is_some() && states.is_empty() {
+            self.step_blocks(u, y);
+            return;
+        }
         let (n, m, p) = (self.sys.n, self.sys.m, self.sys.p);
         let len = u.ncols();
         let mut ubuf = vec![0.0; m * self.chunk.min(len)];
@@ -1185,11 +1259,7 @@ impl Integrator {
             let uc = u.subcols(start, kc);
             // the chunk's inputs, sample-major (m per sample)
             let ub = &mut ubuf[..m * kc];
-            for (j, col) in ub.chunks_exact_mut(m.max(1)).enumerate().take(kc) {
-                for (k, v) in col.iter_mut().enumerate() {
-                    *v = uc[(k, j)];
-                }
-            }
+            sample_major(uc, ub);
             // forcing: column i holds H u_{i-1}
             if kc > 1 && m <= 4 {
                 force_columns(&mut self.buf[n..n * kc], &hcols, &ub[..m * (kc - 1)], n, m);
@@ -1324,11 +1394,7 @@ impl Integrator {
             let kc = CHUNK.min(len - start);
             let uc = u.subcols(start, kc);
             let ub = &mut ubuf[..m * kc];
-            for (j, col) in ub.chunks_exact_mut(m.max(1)).enumerate().take(kc) {
-                for (k, v) in col.iter_mut().enumerate() {
-                    *v = uc[(k, j)];
-                }
-            }
+            sample_major(uc, ub);
             // the kept rows of this chunk, when all are contiguous
             let mut dest: Vec<Option<&mut [f64]>> = states
                 .iter_mut()
@@ -1399,6 +1465,67 @@ impl Integrator {
         self.xi[nm..2 * nm].copy_from_slice(&x[nmp..nmp + nm]);
     }
 
+    /// The stepping loop of block transitions: the SIMD block kernel on
+    /// `xi`, a chunk of states in a scratch, then the outputs by products.
+    fn step_blocks(&mut self, u: MatRef<'_, f64>, mut y: MatMut<'_, f64>) {
+        let Some(kern) = self.blocks.as_deref() else {
+            unreachable!("step_blocks is only called for the block kernel")
+        };
+        let bp = &kern.path;
+        let (n, nbp, m, p) = (self.sys.n, bp.nbp, self.sys.m, self.sys.p);
+        let len = u.ncols();
+        const CHUNK: usize = 256;
+        // ub[i]: the input of the sample before step i
+        let mut ubuf = vec![0.0; m * CHUNK.min(len).max(1)];
+        let mut sbuf = vec![0.0; 2 * nbp * CHUNK.min(len).max(1)];
+        let mut x = vec![0.0; 2 * nbp];
+        if self.started {
+            for (r, &sl) in kern.slot.iter().enumerate() {
+                x[sl] = self.xi[r];
+            }
+        } else {
+            // xi_0 = x_0 - Gb u_0
+            for (r, &sl) in kern.slot.iter().enumerate() {
+                let mut v = self.x0_int[r];
+                for k in 0..m {
+                    v -= self.sys.gb[(r, k)] * u[(k, 0)];
+                }
+                x[sl] = v;
+            }
+        }
+        let mut start = 0;
+        while start < len {
+            let kc = CHUNK.min(len - start);
+            let uc = u.subcols(start, kc);
+            let ub = &mut ubuf[..m * kc];
+            ub[..m].copy_from_slice(&self.u_prev);
+            sample_major(uc.subcols(0, kc - 1), &mut ub[m..]);
+            let first = !self.started;
+            let i0 = usize::from(first);
+            let sb = &mut sbuf[..2 * nbp * kc];
+            if first {
+                sb[..2 * nbp].copy_from_slice(&x);
+                self.started = true;
+            }
+            bp.run(&ub[i0 * m..], kc - i0, &mut x, &mut sb[i0 * 2 * nbp..]);
+            if p > 0 {
+                let sm = MatRef::from_column_major_slice(&sbuf[..2 * nbp * kc], 2 * nbp, kc);
+                let mut yc = y.rb_mut().subcols_mut(start, kc);
+                matmul(yc.rb_mut(), Accum::Replace, kern.c_pad.as_ref(), sm, 1.0, Par::Seq);
+                if m > 0 {
+                    matmul(yc.rb_mut(), Accum::Add, self.sys.d_xi.as_ref(), uc, 1.0, Par::Seq);
+                }
+            }
+            for k in 0..m {
+                self.u_prev[k] = uc[(k, kc - 1)];
+            }
+            start += kc;
+        }
+        for r in 0..n {
+            self.xi[r] = x[kern.slot[r]];
+        }
+    }
+
     /// `push` of a split integrator: each group steps the whole input, the
     /// second writes its share of the outputs into a scratch that is added
     /// afterwards (always in this order).
@@ -1462,6 +1589,46 @@ impl Integrator {
         self.step_chunks(u, y, states);
         self.samples += len as u64;
     }
+}
+
+/// `out[j * m + k] = u[(k, j)]`: the samples of `u` (`m x len`, any
+/// strides) sample-major.
+fn sample_major(u: MatRef<'_, f64>, out: &mut [f64]) {
+    let (m, len) = (u.nrows(), u.ncols());
+    let out = &mut out[..m * len];
+    for k in 0..m {
+        match u.subrows(k, 1).try_as_row_major() {
+            Some(r) => {
+                for (o, &v) in out.iter_mut().skip(k).step_by(m).zip(r.row(0).as_slice()) {
+                    *o = v;
+                }
+            }
+            None => {
+                for j in 0..len {
+                    out[j * m + k] = u[(k, j)];
+                }
+            }
+        }
+    }
+}
+
+/// Whether every value of `u` is finite: contiguous rows are scanned with
+/// eight independent sums of `v - v` (NaN for a NaN or an infinity).
+fn all_finite(u: MatRef<'_, f64>) -> bool {
+    (0..u.nrows()).all(|k| match u.subrows(k, 1).try_as_row_major() {
+        Some(r) => {
+            let s = r.row(0).as_slice();
+            let mut acc = [0.0f64; 8];
+            let mut chunks = s.chunks_exact(8);
+            for c in &mut chunks {
+                for (a, &v) in acc.iter_mut().zip(c) {
+                    *a += v - v;
+                }
+            }
+            acc.iter().sum::<f64>() == 0.0 && chunks.remainder().iter().all(|v| v.is_finite())
+        }
+        None => u.subrows(k, 1).is_all_finite(),
+    })
 }
 
 /// `out[:, j] = H u_j` for the samples `u` (sample-major, `m` per sample),

@@ -218,18 +218,6 @@ unsafe fn run_avx2(
     use std::arch::x86_64::*;
     let (nmp, m) = (mp.nmp, mp.m);
     let up = u.as_ptr();
-    // four samples of one vector of four modes -> four rows of four samples
-    #[inline(always)]
-    unsafe fn store_t(rows: &[*mut f64], o: usize, i: usize, s: [__m256d; 4]) {
-        let t0 = _mm256_unpacklo_pd(s[0], s[1]);
-        let t1 = _mm256_unpackhi_pd(s[0], s[1]);
-        let t2 = _mm256_unpacklo_pd(s[2], s[3]);
-        let t3 = _mm256_unpackhi_pd(s[2], s[3]);
-        _mm256_storeu_pd(rows[o].add(i), _mm256_permute2f128_pd(t0, t2, 0x20));
-        _mm256_storeu_pd(rows[o + 1].add(i), _mm256_permute2f128_pd(t1, t3, 0x20));
-        _mm256_storeu_pd(rows[o + 2].add(i), _mm256_permute2f128_pd(t0, t2, 0x31));
-        _mm256_storeu_pd(rows[o + 3].add(i), _mm256_permute2f128_pd(t1, t3, 0x31));
-    }
     for blk in 0..nmp / BLOCK {
         let (g0, g1) = (2 * blk, 2 * blk + 1);
         let (o0, o1) = (g0 * LANES, g1 * LANES);
@@ -317,11 +305,11 @@ unsafe fn run_avx2(
                 q1s[s] = a1;
                 v1s[s] = b1;
             }
-            store_t(q_rows, o0, i, q0s);
-            store_t(q_rows, o1, i, q1s);
+            store_t4(q_rows, o0, i, q0s);
+            store_t4(q_rows, o1, i, q1s);
             if let Some(vr) = v_rows {
-                store_t(vr, o0, i, v0s);
-                store_t(vr, o1, i, v1s);
+                store_t4(vr, o0, i, v0s);
+                store_t4(vr, o1, i, v1s);
             }
             i += 4;
         }
@@ -381,6 +369,240 @@ pub fn run_both_for_tests(coeffs: &[[f64; 8]], l: &[f64], m: usize, u: &[f64]) -
         }
         let mut out = qb[..nm * len].to_vec();
         out.extend_from_slice(&vb[..nm * len]);
+        out
+    };
+    (run(false), run(true))
+}
+
+// ---------------------------------------------------------------------------
+// the kernel of complex modes
+
+/// The stepping kernel of a block-diagonal transition (the `ComplexModal`
+/// method, and the parts of a split system): `n2` real 2x2 blocks
+/// `[[p11, p12], [p21, p22]]` for conjugate pairs and 1x1 blocks for real
+/// eigenvalues (stored two to a block, with zero coupling), stepped on
+/// `xi_{k+1} = Phi xi_k + H u_k` with the forcing rows `H` of each slot.
+/// Blocks sit in lanes of four (padded with zero blocks); the AVX2 copy
+/// steps one vector of four blocks through a whole chunk, writing the
+/// states sample-major for the output products.
+#[derive(Clone, Debug)]
+pub(crate) struct BlockPath {
+    /// Padded number of blocks.
+    pub nbp: usize,
+    /// Number of inputs.
+    pub m: usize,
+    /// `co[(g * 4 + c) * LANES + lane]`, `c` in `p11, p12, p21, p22`.
+    co: Vec<f64>,
+    /// Forcing rows of the first and second slot of each block:
+    /// `ha[(g * m + k) * LANES + lane]`.
+    ha: Vec<f64>,
+    hb: Vec<f64>,
+}
+
+impl BlockPath {
+    /// `blocks[j] = [p11, p12, p21, p22]`, `ha(j, k)` and `hb(j, k)` the
+    /// forcing of the two slots of block `j` by input `k`.
+    pub fn new(
+        blocks: &[[f64; 4]],
+        m: usize,
+        ha: impl Fn(usize, usize) -> f64,
+        hb: impl Fn(usize, usize) -> f64,
+    ) -> Self {
+        let nb = blocks.len();
+        let nbp = nb.div_ceil(LANES) * LANES;
+        let mut co = vec![0.0; nbp * 4];
+        let mut hav = vec![0.0; nbp * m];
+        let mut hbv = vec![0.0; nbp * m];
+        for (j, bj) in blocks.iter().enumerate() {
+            let (g, lane) = (j / LANES, j % LANES);
+            for (c, &v) in bj.iter().enumerate() {
+                co[(g * 4 + c) * LANES + lane] = v;
+            }
+            for k in 0..m {
+                hav[(g * m + k) * LANES + lane] = ha(j, k);
+                hbv[(g * m + k) * LANES + lane] = hb(j, k);
+            }
+        }
+        Self {
+            nbp,
+            m,
+            co,
+            ha: hav,
+            hb: hbv,
+        }
+    }
+
+    fn coeff(&self, j: usize, c: usize) -> f64 {
+        self.co[((j / LANES) * 4 + c) * LANES + j % LANES]
+    }
+
+    fn forcing(&self, h: &[f64], j: usize, k: usize) -> f64 {
+        h[((j / LANES) * self.m + k) * LANES + j % LANES]
+    }
+
+    /// Step `len` samples: `u` holds, sample-major, the input of the
+    /// sample *before* each step (`m` per sample); `x` (`2 nbp`: first
+    /// slots then second slots) is the state before the first step and is
+    /// left at the last. The state after step `i` goes to
+    /// `out[i * 2 nbp..(i + 1) * 2 nbp]` (sample-major, same slot order).
+    pub fn run(&self, u: &[f64], len: usize, x: &mut [f64], out: &mut [f64]) {
+        let nbp = self.nbp;
+        assert!(u.len() >= len * self.m, "input too short");
+        assert!(x.len() == 2 * nbp, "state of the wrong size");
+        assert!(out.len() >= 2 * nbp * len, "output too short");
+        #[cfg(target_arch = "x86_64")]
+        {
+            if have_avx2() {
+                // SAFETY: AVX2 and FMA are available (checked just above);
+                // the sizes are asserted above.
+                unsafe { block_avx2(self, u, len, x, out) };
+                return;
+            }
+        }
+        block_generic(self, u, len, x, out);
+    }
+}
+
+/// One step of one block, the order both copies use:
+/// `a' = p11 a + (p12 b + fa)`, `b' = p21 a + (p22 b + fb)`, fused.
+#[inline(always)]
+fn block_one(c: &[f64; 4], a: f64, b: f64, fa: f64, fb: f64) -> (f64, f64) {
+    (
+        c[0].mul_add(a, c[1].mul_add(b, fa)),
+        c[2].mul_add(a, c[3].mul_add(b, fb)),
+    )
+}
+
+fn block_generic(bp: &BlockPath, u: &[f64], len: usize, x: &mut [f64], out: &mut [f64]) {
+    let (nbp, m) = (bp.nbp, bp.m);
+    for j in 0..nbp {
+        let c: [f64; 4] = std::array::from_fn(|ci| bp.coeff(j, ci));
+        let ha: Vec<f64> = (0..m).map(|k| bp.forcing(&bp.ha, j, k)).collect();
+        let hb: Vec<f64> = (0..m).map(|k| bp.forcing(&bp.hb, j, k)).collect();
+        let (mut a, mut b) = (x[j], x[nbp + j]);
+        for i in 0..len {
+            let (mut fa, mut fb) = (0.0, 0.0);
+            if m > 0 {
+                let ui = &u[i * m..(i + 1) * m];
+                fa = ha[0] * ui[0];
+                fb = hb[0] * ui[0];
+                for k in 1..m {
+                    fa = ha[k].mul_add(ui[k], fa);
+                    fb = hb[k].mul_add(ui[k], fb);
+                }
+            }
+            (a, b) = block_one(&c, a, b, fa, fb);
+            out[i * 2 * nbp + j] = a;
+            out[i * 2 * nbp + nbp + j] = b;
+        }
+        x[j] = a;
+        x[nbp + j] = b;
+    }
+}
+
+/// # Safety
+/// AVX2 and FMA must be available; `x` holds `2 nbp` values, `u` at least
+/// `len m`, `out` at least `2 nbp len`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn block_avx2(bp: &BlockPath, u: &[f64], len: usize, x: &mut [f64], out: &mut [f64]) {
+    use std::arch::x86_64::*;
+    let (nbp, m) = (bp.nbp, bp.m);
+    let up = u.as_ptr();
+    let op = out.as_mut_ptr();
+    // one vector of four blocks at a time through the chunk: the forcing
+    // of the next samples overlaps the recursion of this one
+    for g in 0..nbp / LANES {
+        let o = g * LANES;
+        let cg = bp.co.as_ptr().add(g * 4 * LANES);
+        let (p11, p12, p21, p22) = (
+            _mm256_loadu_pd(cg),
+            _mm256_loadu_pd(cg.add(LANES)),
+            _mm256_loadu_pd(cg.add(2 * LANES)),
+            _mm256_loadu_pd(cg.add(3 * LANES)),
+        );
+        let (ha, hb) = (bp.ha.as_ptr().add(g * m * LANES), bp.hb.as_ptr().add(g * m * LANES));
+        let mut a = _mm256_loadu_pd(x.as_ptr().add(o));
+        let mut b = _mm256_loadu_pd(x.as_ptr().add(nbp + o));
+        for i in 0..len {
+            let (mut fa, mut fb) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+            if m > 0 {
+                let ui = up.add(i * m);
+                let u0 = _mm256_set1_pd(*ui);
+                fa = _mm256_mul_pd(_mm256_loadu_pd(ha), u0);
+                fb = _mm256_mul_pd(_mm256_loadu_pd(hb), u0);
+                for k in 1..m {
+                    let uk = _mm256_set1_pd(*ui.add(k));
+                    fa = _mm256_fmadd_pd(_mm256_loadu_pd(ha.add(k * LANES)), uk, fa);
+                    fb = _mm256_fmadd_pd(_mm256_loadu_pd(hb.add(k * LANES)), uk, fb);
+                }
+            }
+            let na = _mm256_fmadd_pd(p11, a, _mm256_fmadd_pd(p12, b, fa));
+            let nb = _mm256_fmadd_pd(p21, a, _mm256_fmadd_pd(p22, b, fb));
+            a = na;
+            b = nb;
+            _mm256_storeu_pd(op.add(i * 2 * nbp + o), a);
+            _mm256_storeu_pd(op.add(i * 2 * nbp + nbp + o), b);
+        }
+        _mm256_storeu_pd(x.as_mut_ptr().add(o), a);
+        _mm256_storeu_pd(x.as_mut_ptr().add(nbp + o), b);
+    }
+}
+
+/// Four samples of one vector of four lanes into four rows at sample `i`.
+///
+/// # Safety
+/// AVX is available; `rows[o..o + 4]` are valid for writes at `i..i + 4`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn store_t4(rows: &[*mut f64], o: usize, i: usize, s: [std::arch::x86_64::__m256d; 4]) {
+    use std::arch::x86_64::*;
+    let t0 = _mm256_unpacklo_pd(s[0], s[1]);
+    let t1 = _mm256_unpackhi_pd(s[0], s[1]);
+    let t2 = _mm256_unpacklo_pd(s[2], s[3]);
+    let t3 = _mm256_unpackhi_pd(s[2], s[3]);
+    _mm256_storeu_pd(rows[o].add(i), _mm256_permute2f128_pd(t0, t2, 0x20));
+    _mm256_storeu_pd(rows[o + 1].add(i), _mm256_permute2f128_pd(t1, t3, 0x20));
+    _mm256_storeu_pd(rows[o + 2].add(i), _mm256_permute2f128_pd(t0, t2, 0x31));
+    _mm256_storeu_pd(rows[o + 3].add(i), _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+
+/// The portable and the AVX2 copy of the block kernel on the same blocks,
+/// for the tests: the states after each step (sample-major, first slots
+/// then second slots) of each.
+#[doc(hidden)]
+pub fn run_blocks_both_for_tests(
+    blocks: &[[f64; 4]],
+    ha: &[f64],
+    hb: &[f64],
+    m: usize,
+    u: &[f64],
+) -> (Vec<f64>, Vec<f64>) {
+    let bp = BlockPath::new(blocks, m, |j, k| ha[j * m + k], |j, k| hb[j * m + k]);
+    let nb = blocks.len();
+    let len = u.len().checked_div(m).unwrap_or(0);
+    let run = |avx: bool| -> Vec<f64> {
+        if len == 0 {
+            return Vec::new();
+        }
+        let mut x = vec![0.0; 2 * bp.nbp];
+        for (j, v) in x.iter_mut().enumerate() {
+            *v = 0.01 * (j as f64 + 1.0);
+        }
+        let mut buf = vec![0.0; 2 * bp.nbp * len];
+        if avx {
+            bp.run(u, len, &mut x, &mut buf);
+        } else {
+            block_generic(&bp, u, len, &mut x, &mut buf);
+        }
+        // first slots then second slots of the real blocks, sample-major
+        let mut out = Vec::with_capacity(2 * nb * len);
+        for i in 0..len {
+            let si = &buf[i * 2 * bp.nbp..(i + 1) * 2 * bp.nbp];
+            out.extend_from_slice(&si[..nb]);
+            out.extend_from_slice(&si[bp.nbp..bp.nbp + nb]);
+        }
         out
     };
     (run(false), run(true))

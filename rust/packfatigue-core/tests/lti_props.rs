@@ -312,3 +312,24 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// The AVX2 and the portable copy of the block kernel give the same
+    /// bits, for any number of blocks, inputs and samples.
+    #[test]
+    fn block_kernel_copies_agree_to_the_bit(nb in 1usize..21, m in 0usize..9, len in 1usize..40, seed in 0u64..1000) {
+        let blocks: Vec<[f64; 4]> = (0..nb)
+            .map(|j| std::array::from_fn(|c| noise((j * 4 + c) as u64, seed)))
+            .collect();
+        let ha: Vec<f64> = (0..nb * m).map(|i| noise(500 + i as u64, seed)).collect();
+        let hb: Vec<f64> = (0..nb * m).map(|i| noise(700 + i as u64, seed)).collect();
+        let u: Vec<f64> = (0..m * len).map(|i| noise(900 + i as u64, seed)).collect();
+        let (a, b) = packfatigue_core::lti_kernel::run_blocks_both_for_tests(&blocks, &ha, &hb, m, &u);
+        prop_assert_eq!(a.len(), if m == 0 { 0 } else { 2 * nb * len });
+        for (x, y) in a.iter().zip(&b) {
+            prop_assert_eq!(x.to_bits(), y.to_bits());
+        }
+    }
+}
