@@ -6,10 +6,14 @@
    Cholesky) against ``scipy.sparse.linalg.eigsh(K, M=M, sigma=sigma,
    which="LM")`` (ARPACK shift-invert on SuperLU) on the same K and M,
    taken from ``Model.matrices()``, with the same shift.
-2. Dense: every mode of a small lattice (~1,000 DOF) by
-   ``packfatigue.modes(method="dense")`` against ``scipy.linalg.eigh(K, M)``.
+2. Dense: every mode of a small lattice (6 x 6 x 6 nodes, 1,080 free DOF) by
+   ``packfatigue.modes(method="dense")`` against ``scipy.linalg.eigh(K, M)``,
+   then the first 30 modes by ``packfatigue.modes(n_modes=30,
+   method="dense")`` against ``scipy.linalg.eigh(K, M, subset_by_index=[0,
+   29])``. The two solvers are timed alternately, best of ``--dense-repeat``.
 
     python benches/modal_peers.py [--nx 20 --ny 20 --nz 25] [--repeat 1]
+                                  [--skip-eigsh] [--dense-only] [--dense-repeat 10]
 
 Prints seconds, ratios and the largest relative frequency difference
 between the two solvers, so that speed is never bought with accuracy.
@@ -71,9 +75,16 @@ def main() -> None:
     ap.add_argument("--nz", type=int, default=25)
     ap.add_argument("--n-modes", type=int, default=30)
     ap.add_argument("--repeat", type=int, default=1)
-    ap.add_argument("--skip-eigsh", action="store_true", help="time packfatigue only")
+    ap.add_argument("--skip-eigsh", action="store_true", help="time packfatigue only on the sparse model")
+    ap.add_argument("--dense-only", action="store_true", help="skip the sparse comparison")
+    ap.add_argument("--dense-repeat", type=int, default=10)
     args = ap.parse_args()
+    if not args.dense_only:
+        sparse(args)
+    dense(args)
 
+
+def sparse(args) -> None:
     # --- sparse -------------------------------------------------------------
     t0 = time.perf_counter()
     model = lattice(args.nx, args.ny, args.nz)
@@ -95,20 +106,46 @@ def main() -> None:
         print(f"  ratio eigsh / packfatigue: {t_sc / t_pf:.1f}x;"
               f" max |df|/f = {np.max(np.abs(f_pf - f_sc) / f_sc):.2e}")
 
-    # --- dense --------------------------------------------------------------
+def alternate(f, g, repeat):
+    """Best-of times of f and g, called alternately (the machine is shared)."""
+    bf = bg = np.inf
+    rf = rg = None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        rf = f()
+        t1 = time.perf_counter()
+        rg = g()
+        t2 = time.perf_counter()
+        bf, bg = min(bf, t1 - t0), min(bg, t2 - t1)
+    return bf, rf, bg, rg
+
+
+def dense(args) -> None:
     small = lattice(6, 6, 6)
     ks, ms, _ = small.matrices()
     kd, md = ks.toarray(), ms.toarray()
-    print(f"dense: {small!r}, {kd.shape[0]} free DOF")
-    t_pd, rd = timed(lambda: pf.modes(small, method="dense"), max(3, args.repeat))
-    t_sd, wd = timed(lambda: scipy.linalg.eigh(kd, md, eigvals_only=False)[0], max(3, args.repeat))
+    rep = max(3, args.dense_repeat)
+    print(f"dense: {small!r}, {kd.shape[0]} free DOF, best of {rep}, alternating")
+    pf.modes(small, method="dense")  # warm both up (thread pools, page faults)
+    scipy.linalg.eigh(kd, md)
+    t_pd, rd, t_sd, wd = alternate(
+        lambda: pf.modes(small, method="dense"), lambda: scipy.linalg.eigh(kd, md)[0], rep
+    )
     fd = np.sqrt(np.clip(wd, 0, None)) / (2 * np.pi)
     n10 = 10
-    print(f"  packfatigue.modes (dense)         {t_pd:8.3f} s  (all {len(rd)} modes)")
-    print(f"  scipy.linalg.eigh(K, M)           {t_sd:8.3f} s")
-    print(f"  ratio eigh / packfatigue: {t_sd / t_pd:.2f}x;"
-          f" max |df|/f on the first {n10} modes = "
-          f"{np.max(np.abs(rd.frequencies_hz[:n10] - fd[:n10]) / fd[:n10]):.2e}")
+    print(f"  all modes:  packfatigue.modes (dense) {t_pd:7.3f} s   scipy.linalg.eigh(K, M) {t_sd:7.3f} s"
+          f"   ratio eigh / packfatigue {t_sd / t_pd:.2f}x")
+    print(f"    max |df|/f: first {n10} modes {np.max(np.abs(rd.frequencies_hz[:n10] - fd[:n10]) / fd[:n10]):.2e},"
+          f" all {len(fd)} modes {np.max(np.abs(rd.frequencies_hz - fd) / fd):.2e}")
+    k = 30
+    t_pk, rk, t_sk, wk = alternate(
+        lambda: pf.modes(small, n_modes=k, method="dense"),
+        lambda: scipy.linalg.eigh(kd, md, subset_by_index=[0, k - 1])[0],
+        rep,
+    )
+    fk = np.sqrt(np.clip(wk, 0, None)) / (2 * np.pi)
+    print(f"  first {k}:   packfatigue.modes (dense) {t_pk:7.3f} s   eigh(subset_by_index=[0, {k - 1}]) {t_sk:7.3f} s"
+          f"   ratio {t_sk / t_pk:.2f}x;  max |df|/f {np.max(np.abs(rk.frequencies_hz - fk) / fk):.2e}")
 
 
 if __name__ == "__main__":

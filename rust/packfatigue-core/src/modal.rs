@@ -8,7 +8,9 @@
 //!   loses the low modes of beam models, whose rotary mass is tiny next to
 //!   their rotational stiffness (errors of eps * lambda_max, i.e. 0.1 Hz on a
 //!   2 m steel beam); the shifted form keeps them to full precision, and works
-//!   with a singular (lumped) M.
+//!   with a singular (lumped) M. The solves with L skip the zeros outside
+//!   its row envelope ([`skyline`]); only the kept eigenvectors are
+//!   transformed back, and each is normalised against M at the end.
 //! * Sparse path: block shift-invert Lanczos. The operator
 //!   (K - sigma M)^-1 M is applied through faer's sparse Cholesky of
 //!   K - sigma M, with a negative shift sigma so that a free-free model
@@ -21,14 +23,24 @@
 
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors, SelfAdjointEvdParams};
+use faer::linalg::evd::tridiag::tridiag_in_place;
+use faer::linalg::evd::{
+    self_adjoint_evd_scratch, tridiagonal_self_adjoint_evd, ComputeEigenvectors, SelfAdjointEvdParams,
+};
+use faer::linalg::householder::{
+    apply_block_householder_sequence_on_the_left_in_place_scratch,
+    apply_block_householder_sequence_on_the_left_in_place_with_conj,
+};
 use faer::linalg::matmul::matmul;
+use faer::linalg::qr::no_pivoting::factor::recommended_block_size;
 use faer::linalg::solvers::Solve;
-use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+use faer::reborrow::ReborrowMut;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Accum, Mat, MatRef, Par, Side, Spec};
+use faer::{Accum, Col, Conj, Mat, MatRef, Par, Side, Spec};
 
 use crate::fe::{diagonal, spmv_into, Assembled};
+
+pub mod skyline;
 use crate::fe_error::FeError;
 
 /// Which eigen solver.
@@ -104,6 +116,76 @@ fn shifted(
     SparseColMat::try_new_from_triplets(k.nrows(), k.ncols(), &t).map_err(|e| FeError::Internal(format!("{e:?}")))
 }
 
+/// Householder tridiagonalisation of the symmetric `c` (lower triangle
+/// read) and every eigenpair of the tridiagonal matrix T (faer's divide and
+/// conquer): the eigenvalues ascending, T's eigenvectors, and the reflectors
+/// (in `c` below the subdiagonal, block factors in `h`) that give C's
+/// eigenvectors as Q u.
+fn tridiagonal_eigen(mut c: Mat<f64>, par: Par) -> Result<TridiagonalEigen, FeError> {
+    let n = c.nrows();
+    let bs = recommended_block_size::<f64>(n, n).max(1);
+    let mut h = Mat::<f64>::zeros(bs, n.saturating_sub(1));
+    let params: Spec<SelfAdjointEvdParams, f64> = Default::default();
+    let mut buf = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::Yes,
+        par,
+        params,
+    ));
+    let stack = MemStack::new(&mut buf);
+    tridiag_in_place(c.as_mut(), h.as_mut(), par, stack, params.tridiag.into());
+    let diag = Col::<f64>::from_fn(n, |i| c[(i, i)]);
+    let sub = Col::<f64>::from_fn(n, |i| if i + 1 < n { c[(i + 1, i)] } else { 0.0 });
+    let mut sd = Diag::<f64>::zeros(n);
+    let mut u = Mat::<f64>::zeros(n, n);
+    tridiagonal_self_adjoint_evd(
+        diag.as_diagonal(),
+        sub.as_diagonal(),
+        sd.as_mut(),
+        Some(u.as_mut()),
+        par,
+        stack,
+        params,
+    )
+    .map_err(|e| FeError::Eigen(format!("{e:?}")))?;
+    let s = sd.column_vector();
+    Ok(TridiagonalEigen {
+        s: (0..n).map(|i| s[i]).collect(),
+        u,
+        reflectors: c,
+        h,
+    })
+}
+
+/// See [`tridiagonal_eigen`].
+struct TridiagonalEigen {
+    s: Vec<f64>,
+    u: Mat<f64>,
+    reflectors: Mat<f64>,
+    h: Mat<f64>,
+}
+
+/// The columns `keep` of `u`, in that order (in place when they are all of
+/// them in reverse order, the usual case of every mode).
+fn select_columns(mut u: Mat<f64>, keep: &[usize]) -> Mat<f64> {
+    let n = u.ncols();
+    if keep.len() == n && keep.iter().enumerate().all(|(c, &i)| i == n - 1 - c) {
+        for c in 0..n / 2 {
+            let (mut left, mut right) = u.as_mut().split_at_col_mut(n - 1 - c);
+            let (a, b) = (
+                left.rb_mut().col_mut(c).try_as_col_major_mut(),
+                right.rb_mut().col_mut(0).try_as_col_major_mut(),
+            );
+            if let (Some(a), Some(b)) = (a, b) {
+                a.as_slice_mut().swap_with_slice(b.as_slice_mut());
+            }
+        }
+        u
+    } else {
+        Mat::from_fn(u.nrows(), keep.len(), |r, c| u[(r, keep[c])])
+    }
+}
+
 /// Dense generalised eigenproblem: the lowest `nev` modes of finite
 /// frequency (all of them when `None`). The eigenvalues are all computed;
 /// only the `nev` eigenvectors kept are transformed back.
@@ -129,37 +211,23 @@ pub fn dense_eigen(
             }
         }
     }
+    // L keeps the row envelope of A: the solves below skip the zeros outside it
+    let first = skyline::row_envelope(a.as_ref());
     let llt = a.llt(Side::Lower).map_err(|_| FeError::NotPositiveDefinite {
         what: "K - sigma M is not positive definite: the model has negative stiffness or a massless mechanism".into(),
     })?;
     drop(a);
     let l = llt.L();
-    // C = L^-1 M L^-T in place: W = L^-1 M, then C^T = L^-1 W^T on the
-    // transposed view; the eigensolver reads the lower triangle only
+    // C = L^-1 M L^-T in one buffer: W = L^-1 M (zero above each column's
+    // first nonzero of M), then the lower triangle of C = W L^-T, which is
+    // all the reduction reads
     let mut c = to_dense(m);
-    solve_lower_triangular_in_place(l, c.as_mut(), par());
-    let mut c = c.transpose().to_owned();
-    solve_lower_triangular_in_place(l, c.as_mut(), par());
-    // eigenvalues mu = 1 / (lambda - sigma), ascending
-    let mut u = Mat::<f64>::zeros(n, n);
-    let mut sd = Diag::<f64>::zeros(n);
-    {
-        let params: Spec<SelfAdjointEvdParams, f64> = Default::default();
-        let p = par();
-        let mut buf = MemBuffer::new(self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::Yes, p, params));
-        self_adjoint_evd(
-            c.as_ref(),
-            sd.as_mut(),
-            Some(u.as_mut()),
-            p,
-            MemStack::new(&mut buf),
-            params,
-        )
-        .map_err(|e| FeError::Eigen(format!("{e:?}")))?;
-    }
-    drop(c);
-    let s = sd.column_vector();
-    let mumax = (0..n).map(|i| s[i].abs()).fold(0.0, f64::max);
+    let reach = skyline::column_reach(c.as_ref());
+    skyline::forward_in_place(l, &first, c.as_mut(), |_, i1| (0, reach[i1 - 1]), par());
+    skyline::right_transpose_lower_in_place(l, &first, c.as_mut(), par());
+    // tridiagonal form C = Q T Q^T and every eigenpair of T: mu = 1 / (lambda - sigma), ascending
+    let TridiagonalEigen { s, u, reflectors: c, h } = tridiagonal_eigen(c, par())?;
+    let mumax = s.iter().fold(0.0f64, |a, &x| a.max(x.abs()));
     // keep the modes with finite frequency (mu > 0), lowest (largest mu) first
     let mut keep: Vec<usize> = (0..n).filter(|&i| s[i] > 1e-13 * mumax).collect();
     keep.sort_by(|&a, &b| s[b].total_cmp(&s[a]));
@@ -167,27 +235,50 @@ pub fn dense_eigen(
         keep.truncate(nv);
     }
     let lambda: Vec<f64> = keep.iter().map(|&i| sigma + 1.0 / s[i]).collect();
-    // phi = L^-T u / sqrt(mu), only for the kept columns
-    let mut vectors = if keep.len() == n && keep.iter().enumerate().all(|(c, &i)| i == n - 1 - c) {
-        // every mode, in reverse order: flip the columns in place
-        for c in 0..n / 2 {
-            for r in 0..n {
-                let t = u[(r, c)];
-                u[(r, c)] = u[(r, n - 1 - c)];
-                u[(r, n - 1 - c)] = t;
-            }
-        }
-        u
-    } else {
-        Mat::from_fn(n, keep.len(), |r, c| u[(r, keep[c])])
-    };
-    for (c, &i) in keep.iter().enumerate() {
-        let f = 1.0 / s[i].sqrt();
-        for r in 0..n {
-            vectors[(r, c)] *= f;
-        }
+    // phi = L^-T Q u / sqrt(mu), only for the kept columns
+    let mut vectors = select_columns(u, &keep);
+    if n > 1 {
+        let bs = h.nrows();
+        let mut buf = MemBuffer::new(apply_block_householder_sequence_on_the_left_in_place_scratch::<f64>(
+            n - 1,
+            bs,
+            vectors.ncols(),
+        ));
+        apply_block_householder_sequence_on_the_left_in_place_with_conj(
+            c.as_ref().submatrix(1, 0, n - 1, n - 1),
+            h.as_ref(),
+            Conj::No,
+            vectors.as_mut().subrows_mut(1, n - 1),
+            par(),
+            MemStack::new(&mut buf),
+        );
     }
-    solve_upper_triangular_in_place(l.transpose(), vectors.as_mut(), par());
+    drop(c);
+    for (col, &i) in keep.iter().enumerate() {
+        let f = 1.0 / s[i].sqrt();
+        vectors.as_mut().col_mut(col).iter_mut().for_each(|v| *v *= f);
+    }
+    skyline::backward_in_place(l, &first, vectors.as_mut(), par());
+    // the top of the spectrum (small mu) carries a relative error of about
+    // eps * mu_max / mu in the scaling by 1 / sqrt(mu): normalise each
+    // vector against M itself (a sparse product per vector)
+    {
+        use rayon::prelude::*;
+        vectors.par_col_iter_mut().for_each_init(
+            || vec![0.0f64; n],
+            |mphi, mut phi| {
+                if let Some(p) = phi.rb_mut().try_as_col_major_mut() {
+                    let p = p.as_slice_mut();
+                    spmv_into(m, p, mphi);
+                    let g = dot(p, mphi);
+                    if g > 0.0 {
+                        let f = 1.0 / g.sqrt();
+                        p.iter_mut().for_each(|v| *v *= f);
+                    }
+                }
+            },
+        );
+    }
     Ok(Eigen {
         lambda,
         vectors,
