@@ -1377,7 +1377,8 @@ impl Integrator {
         let (nm, nmp, m, p) = (mp.nm, mp.nmp, self.sys.m, self.sys.p);
         let len = u.ncols();
         const CHUNK: usize = 256;
-        let mut ubuf = vec![0.0; m * CHUNK.min(len).max(1)];
+        let mut store = Vec::new();
+        let u_rows = input_rows(u, &mut store);
         let mut sbuf = vec![0.0; 2 * nmp * CHUNK.min(len).max(1)];
         let mut x = vec![0.0; 2 * nmp];
         let mut fp = vec![0.0; nmp];
@@ -1393,8 +1394,6 @@ impl Integrator {
         while start < len {
             let kc = CHUNK.min(len - start);
             let uc = u.subcols(start, kc);
-            let ub = &mut ubuf[..m * kc];
-            sample_major(uc, ub);
             // the kept rows of this chunk, when all are contiguous
             let mut dest: Vec<Option<&mut [f64]>> = states
                 .iter_mut()
@@ -1415,7 +1414,8 @@ impl Integrator {
                 for (r, row) in rows.iter_mut().enumerate() {
                     row[0] = x[r];
                 }
-                mp.forces(&ub[..m], &mut fp);
+                let u0: Vec<f64> = u_rows.iter().map(|r| r[start]).collect();
+                mp.forces(&u0, &mut fp);
                 self.started = true;
             }
             let mut rows: Vec<&mut [f64]> = rows.into_iter().map(|r| &mut r[i0..]).collect();
@@ -1431,7 +1431,8 @@ impl Integrator {
             }
             let (q_rows, v_rows) = rows.split_at_mut(nmp);
             let v_rows = (!direct || v_kept).then_some(v_rows);
-            mp.run(&ub[i0 * m..], kc - i0, &mut x, &mut fp, q_rows, v_rows);
+            let uk: Vec<&[f64]> = u_rows.iter().map(|r| &r[start + i0..start + kc]).collect();
+            mp.run(&uk, kc - i0, &mut x, &mut fp, q_rows, v_rows);
             drop(rows);
             if !direct {
                 let sm = MatRef::from_row_major_slice(&sbuf[..2 * nmp * kc], 2 * nmp, kc);
@@ -1475,8 +1476,8 @@ impl Integrator {
         let (n, nbp, m, p) = (self.sys.n, bp.nbp, self.sys.m, self.sys.p);
         let len = u.ncols();
         const CHUNK: usize = 256;
-        // ub[i]: the input of the sample before step i
-        let mut ubuf = vec![0.0; m * CHUNK.min(len).max(1)];
+        let mut store = Vec::new();
+        let u_rows = input_rows(u, &mut store);
         let mut sbuf = vec![0.0; 2 * nbp * CHUNK.min(len).max(1)];
         let mut x = vec![0.0; 2 * nbp];
         if self.started {
@@ -1497,17 +1498,22 @@ impl Integrator {
         while start < len {
             let kc = CHUNK.min(len - start);
             let uc = u.subcols(start, kc);
-            let ub = &mut ubuf[..m * kc];
-            ub[..m].copy_from_slice(&self.u_prev);
-            sample_major(uc.subcols(0, kc - 1), &mut ub[m..]);
-            let first = !self.started;
-            let i0 = usize::from(first);
             let sb = &mut sbuf[..2 * nbp * kc];
-            if first {
-                sb[..2 * nbp].copy_from_slice(&x);
-                self.started = true;
+            // step i of the chunk is driven by the input of sample
+            // start + i - 1; the first step of a push by the last input of
+            // the one before (or it is the initial state)
+            let lo = usize::from(start == 0);
+            if start == 0 {
+                if self.started {
+                    let prev: Vec<&[f64]> = self.u_prev.chunks_exact(1).collect();
+                    bp.run(&prev, 1, &mut x, &mut sb[..2 * nbp]);
+                } else {
+                    sb[..2 * nbp].copy_from_slice(&x);
+                    self.started = true;
+                }
             }
-            bp.run(&ub[i0 * m..], kc - i0, &mut x, &mut sb[i0 * 2 * nbp..]);
+            let uk: Vec<&[f64]> = u_rows.iter().map(|r| &r[start + lo - 1..start + kc - 1]).collect();
+            bp.run(&uk, kc - lo, &mut x, &mut sb[lo * 2 * nbp..]);
             if p > 0 {
                 let sm = MatRef::from_column_major_slice(&sbuf[..2 * nbp * kc], 2 * nbp, kc);
                 let mut yc = y.rb_mut().subcols_mut(start, kc);
@@ -1589,6 +1595,29 @@ impl Integrator {
         self.step_chunks(u, y, states);
         self.samples += len as u64;
     }
+}
+
+/// The rows of `u` as slices: borrowed when each row is contiguous, else
+/// copied into `store`.
+fn input_rows<'a>(u: MatRef<'a, f64>, store: &'a mut Vec<f64>) -> Vec<&'a [f64]> {
+    let (m, len) = (u.nrows(), u.ncols());
+    let contiguous = (0..m).all(|k| u.subrows(k, 1).try_as_row_major().is_some());
+    if contiguous {
+        return (0..m)
+            .map(|k| match u.subrows(k, 1).try_as_row_major() {
+                Some(r) => r.row(0).as_slice(),
+                None => unreachable!("checked above"),
+            })
+            .collect();
+    }
+    store.clear();
+    store.reserve(m * len);
+    for k in 0..m {
+        for j in 0..len {
+            store.push(u[(k, j)]);
+        }
+    }
+    store.chunks_exact(len.max(1)).take(m).collect()
 }
 
 /// `out[j * m + k] = u[(k, j)]`: the samples of `u` (`m x len`, any

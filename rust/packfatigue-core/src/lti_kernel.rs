@@ -99,14 +99,14 @@ impl ModalPath {
         }
     }
 
-    /// Step the samples `u` (sample-major, `m` per sample, `len` samples)
-    /// from the state `x` (`2 nmp`: `q` then `q'`) and the force `f_prev`
+    /// Step the samples `u` (one slice per input, sample `i` of input `k`
+    /// at `u[k][i]`, `len` samples) from the state `x` (`2 nmp`: `q` then `q'`) and the force `f_prev`
     /// (`nmp`) of the sample before the first. The state after sample `i`
     /// goes to `q_rows[j][i]` and, when given, `v_rows[j][i]`, one row per
     /// padded mode; the last state and force are left in `x` and `f_prev`.
     pub fn run(
         &self,
-        u: &[f64],
+        u: &[&[f64]],
         len: usize,
         x: &mut [f64],
         f_prev: &mut [f64],
@@ -114,7 +114,7 @@ impl ModalPath {
         v_rows: Option<&mut [&mut [f64]]>,
     ) {
         let nmp = self.nmp;
-        assert!(u.len() >= len * self.m, "input too short");
+        assert!(u.len() == self.m && u.iter().all(|r| r.len() >= len), "input too short");
         assert!(x.len() == 2 * nmp && f_prev.len() == nmp, "state of the wrong size");
         assert!(q_rows.len() == nmp && q_rows.iter().all(|r| r.len() >= len), "q rows");
         if let Some(v) = v_rows.as_ref() {
@@ -161,7 +161,7 @@ fn step_one(c: &[f64; NC], q: f64, v: f64, fp: f64, f: f64) -> (f64, f64) {
 /// The portable copy: mode by mode.
 fn run_generic(
     mp: &ModalPath,
-    u: &[f64],
+    u: &[&[f64]],
     len: usize,
     x: &mut [f64],
     f_prev: &mut [f64],
@@ -177,10 +177,9 @@ fn run_generic(
             let f = if m == 0 {
                 0.0
             } else {
-                let ui = &u[i * m..(i + 1) * m];
-                let mut s = lj[0] * ui[0];
+                let mut s = lj[0] * u[0][i];
                 for k in 1..m {
-                    s = lj[k].mul_add(ui[k], s);
+                    s = lj[k].mul_add(u[k][i], s);
                 }
                 s
             };
@@ -208,7 +207,7 @@ fn run_generic(
 #[target_feature(enable = "avx2,fma")]
 unsafe fn run_avx2(
     mp: &ModalPath,
-    u: &[f64],
+    u: &[&[f64]],
     len: usize,
     x: &mut [f64],
     f_prev: &mut [f64],
@@ -217,7 +216,8 @@ unsafe fn run_avx2(
 ) {
     use std::arch::x86_64::*;
     let (nmp, m) = (mp.nmp, mp.m);
-    let up = u.as_ptr();
+    let up: Vec<*const f64> = u.iter().map(|r| r.as_ptr()).collect();
+    let up = up.as_ptr();
     for blk in 0..nmp / BLOCK {
         let (g0, g1) = (2 * blk, 2 * blk + 1);
         let (o0, o1) = (g0 * LANES, g1 * LANES);
@@ -246,12 +246,11 @@ unsafe fn run_avx2(
                     fp1: &mut __m256d| {
             let (mut f0, mut f1) = (_mm256_setzero_pd(), _mm256_setzero_pd());
             if m > 0 {
-                let ui = up.add(i * m);
-                let u0 = _mm256_set1_pd(*ui);
+                let u0 = _mm256_set1_pd(*(*up).add(i));
                 f0 = _mm256_mul_pd(_mm256_loadu_pd(l0), u0);
                 f1 = _mm256_mul_pd(_mm256_loadu_pd(l1), u0);
                 for k in 1..m {
-                    let uk = _mm256_set1_pd(*ui.add(k));
+                    let uk = _mm256_set1_pd(*(*up.add(k)).add(i));
                     f0 = _mm256_fmadd_pd(_mm256_loadu_pd(l0.add(k * LANES)), uk, f0);
                     f1 = _mm256_fmadd_pd(_mm256_loadu_pd(l1.add(k * LANES)), uk, f1);
                 }
@@ -350,6 +349,9 @@ pub fn run_both_for_tests(coeffs: &[[f64; 8]], l: &[f64], m: usize, u: &[f64]) -
     let mp = ModalPath::new(coeffs, m, |j, k| l[j * m + k]);
     let nm = coeffs.len();
     let len = u.len().checked_div(m).unwrap_or(0);
+    let ur: Vec<Vec<f64>> = (0..m).map(|k| (0..len).map(|i| u[i * m + k]).collect()).collect();
+    let u: Vec<&[f64]> = ur.iter().map(|r| r.as_slice()).collect();
+    let u = u.as_slice();
     let run = |avx: bool| -> Vec<f64> {
         let mut x = vec![0.0; 2 * mp.nmp];
         let mut fp = vec![0.0; mp.nmp];
@@ -440,14 +442,14 @@ impl BlockPath {
         h[((j / LANES) * self.m + k) * LANES + j % LANES]
     }
 
-    /// Step `len` samples: `u` holds, sample-major, the input of the
-    /// sample *before* each step (`m` per sample); `x` (`2 nbp`: first
+    /// Step `len` samples: `u[k][i]` is input `k` at the sample *before*
+    /// step `i`; `x` (`2 nbp`: first
     /// slots then second slots) is the state before the first step and is
     /// left at the last. The state after step `i` goes to
     /// `out[i * 2 nbp..(i + 1) * 2 nbp]` (sample-major, same slot order).
-    pub fn run(&self, u: &[f64], len: usize, x: &mut [f64], out: &mut [f64]) {
+    pub fn run(&self, u: &[&[f64]], len: usize, x: &mut [f64], out: &mut [f64]) {
         let nbp = self.nbp;
-        assert!(u.len() >= len * self.m, "input too short");
+        assert!(u.len() == self.m && u.iter().all(|r| r.len() >= len), "input too short");
         assert!(x.len() == 2 * nbp, "state of the wrong size");
         assert!(out.len() >= 2 * nbp * len, "output too short");
         #[cfg(target_arch = "x86_64")]
@@ -473,7 +475,7 @@ fn block_one(c: &[f64; 4], a: f64, b: f64, fa: f64, fb: f64) -> (f64, f64) {
     )
 }
 
-fn block_generic(bp: &BlockPath, u: &[f64], len: usize, x: &mut [f64], out: &mut [f64]) {
+fn block_generic(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], out: &mut [f64]) {
     let (nbp, m) = (bp.nbp, bp.m);
     for j in 0..nbp {
         let c: [f64; 4] = std::array::from_fn(|ci| bp.coeff(j, ci));
@@ -483,12 +485,11 @@ fn block_generic(bp: &BlockPath, u: &[f64], len: usize, x: &mut [f64], out: &mut
         for i in 0..len {
             let (mut fa, mut fb) = (0.0, 0.0);
             if m > 0 {
-                let ui = &u[i * m..(i + 1) * m];
-                fa = ha[0] * ui[0];
-                fb = hb[0] * ui[0];
+                fa = ha[0] * u[0][i];
+                fb = hb[0] * u[0][i];
                 for k in 1..m {
-                    fa = ha[k].mul_add(ui[k], fa);
-                    fb = hb[k].mul_add(ui[k], fb);
+                    fa = ha[k].mul_add(u[k][i], fa);
+                    fb = hb[k].mul_add(u[k][i], fb);
                 }
             }
             (a, b) = block_one(&c, a, b, fa, fb);
@@ -505,10 +506,11 @@ fn block_generic(bp: &BlockPath, u: &[f64], len: usize, x: &mut [f64], out: &mut
 /// `len m`, `out` at least `2 nbp len`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn block_avx2(bp: &BlockPath, u: &[f64], len: usize, x: &mut [f64], out: &mut [f64]) {
+unsafe fn block_avx2(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], out: &mut [f64]) {
     use std::arch::x86_64::*;
     let (nbp, m) = (bp.nbp, bp.m);
-    let up = u.as_ptr();
+    let up: Vec<*const f64> = u.iter().map(|r| r.as_ptr()).collect();
+    let up = up.as_ptr();
     let op = out.as_mut_ptr();
     // one vector of four blocks at a time through the chunk: the forcing
     // of the next samples overlaps the recursion of this one
@@ -527,12 +529,11 @@ unsafe fn block_avx2(bp: &BlockPath, u: &[f64], len: usize, x: &mut [f64], out: 
         for i in 0..len {
             let (mut fa, mut fb) = (_mm256_setzero_pd(), _mm256_setzero_pd());
             if m > 0 {
-                let ui = up.add(i * m);
-                let u0 = _mm256_set1_pd(*ui);
+                let u0 = _mm256_set1_pd(*(*up).add(i));
                 fa = _mm256_mul_pd(_mm256_loadu_pd(ha), u0);
                 fb = _mm256_mul_pd(_mm256_loadu_pd(hb), u0);
                 for k in 1..m {
-                    let uk = _mm256_set1_pd(*ui.add(k));
+                    let uk = _mm256_set1_pd(*(*up.add(k)).add(i));
                     fa = _mm256_fmadd_pd(_mm256_loadu_pd(ha.add(k * LANES)), uk, fa);
                     fb = _mm256_fmadd_pd(_mm256_loadu_pd(hb.add(k * LANES)), uk, fb);
                 }
@@ -582,6 +583,9 @@ pub fn run_blocks_both_for_tests(
     let bp = BlockPath::new(blocks, m, |j, k| ha[j * m + k], |j, k| hb[j * m + k]);
     let nb = blocks.len();
     let len = u.len().checked_div(m).unwrap_or(0);
+    let ur: Vec<Vec<f64>> = (0..m).map(|k| (0..len).map(|i| u[i * m + k]).collect()).collect();
+    let u: Vec<&[f64]> = ur.iter().map(|r| r.as_slice()).collect();
+    let u = u.as_slice();
     let run = |avx: bool| -> Vec<f64> {
         if len == 0 {
             return Vec::new();

@@ -1,6 +1,7 @@
 //! Properties of the exact LTI integrator: closed forms, chunking, and the
 //! agreement of its three stepping methods.
 
+use faer::linalg::solvers::Solve;
 use faer::{Mat, MatMut, MatRef};
 use packfatigue_core::lti::{simulate, DiscreteSystem, Integrator, Method, MethodChoice, DEFAULT_MAX_CONDITION};
 use proptest::prelude::*;
@@ -330,6 +331,76 @@ proptest! {
         prop_assert_eq!(a.len(), if m == 0 { 0 } else { 2 * nb * len });
         for (x, y) in a.iter().zip(&b) {
             prop_assert_eq!(x.to_bits(), y.to_bits());
+        }
+    }
+}
+
+/// Inputs and outputs with any strides (here column-major, so no row is
+/// contiguous) give the same bits as row-major ones, for the modal and the
+/// complex-modal kernels, whole and split, in chunks.
+#[test]
+fn strided_inputs_give_the_same_bits() {
+    let (nm, m, n) = (11, 3, 203);
+    let (w, z, l) = random_modes(nm, m, 5);
+    let u: Vec<f64> = (0..m * n).map(|i| noise(i as u64, 9)).collect();
+    let u_cm: Vec<f64> = (0..m * n).map(|i| u[(i % m) * n + i / m]).collect();
+    let c = Mat::from_fn(2, 2 * nm, |o, s| noise((o * 2 * nm + s) as u64, 3));
+    let d = Mat::from_fn(2, m, |o, k| noise((o * m + k) as u64, 4));
+    let modal = DiscreteSystem::modal(&w, &z, l.as_ref(), c.as_ref(), d.as_ref(), 5e-4).unwrap();
+    // a coupled system: the modes in a random basis
+    let t = Mat::from_fn(2 * nm, 2 * nm, |i, j| {
+        noise((i * 2 * nm + j) as u64, 6) + if i == j { 3.0 } else { 0.0 }
+    });
+    let mut a0 = Mat::<f64>::zeros(2 * nm, 2 * nm);
+    for j in 0..nm {
+        a0[(j, nm + j)] = 1.0;
+        a0[(nm + j, j)] = -w[j] * w[j];
+        a0[(nm + j, nm + j)] = -2.0 * z[j] * w[j];
+    }
+    let t_inv = t.as_ref().partial_piv_lu().solve(Mat::<f64>::identity(2 * nm, 2 * nm));
+    let a = &t * &a0 * &t_inv;
+    let b = Mat::from_fn(2 * nm, m, |i, k| noise((i * m + k) as u64, 7));
+    let cc = Mat::from_fn(2, 2 * nm, |o, s| noise((o * 2 * nm + s) as u64, 8));
+    let coupled = DiscreteSystem::state_space(
+        a.as_ref(),
+        b.as_ref(),
+        cc.as_ref(),
+        d.as_ref(),
+        5e-4,
+        MethodChoice::Auto,
+        DEFAULT_MAX_CONDITION,
+    )
+    .unwrap();
+    assert!(matches!(coupled.method(), Method::ComplexModal { .. }));
+    for sys in [modal, coupled] {
+        let keep: Vec<usize> = if matches!(sys.method(), Method::Modal) {
+            vec![0, 3, nm + 2]
+        } else {
+            vec![]
+        };
+        let run = |col_major: bool| {
+            let mut integ = Integrator::new(sys.clone(), None, keep.clone()).unwrap();
+            let mut y = vec![0.0; 2 * n];
+            let mut s = vec![0.0; keep.len() * n];
+            let mut start = 0;
+            for len in [70, 133] {
+                let ur = if col_major {
+                    MatRef::from_column_major_slice(&u_cm[start * m..(start + len) * m], m, len)
+                } else {
+                    MatRef::from_row_major_slice_with_stride(&u[start..], m, len, n)
+                };
+                let yr = rows_mut(&mut y[start..], 2, len, n);
+                let sr = (!keep.is_empty()).then(|| rows_mut(&mut s[start..], keep.len(), len, n));
+                integ.push(ur, yr, sr).unwrap();
+                start += len;
+            }
+            (y, s)
+        };
+        let (y1, s1) = run(false);
+        let (y2, s2) = run(true);
+        assert!(y1.iter().any(|v| *v != 0.0));
+        for (p, q) in y1.iter().zip(&y2).chain(s1.iter().zip(&s2)) {
+            assert_eq!(p.to_bits(), q.to_bits());
         }
     }
 }
