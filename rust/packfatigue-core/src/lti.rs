@@ -1642,7 +1642,7 @@ fn sample_major(u: MatRef<'_, f64>, out: &mut [f64]) {
 }
 
 /// Whether every value of `u` is finite: contiguous rows are scanned with
-/// eight independent sums of `v - v` (NaN for a NaN or an infinity).
+/// eight independent sums of `0 v` (NaN for a NaN or an infinity).
 fn all_finite(u: MatRef<'_, f64>) -> bool {
     (0..u.nrows()).all(|k| match u.subrows(k, 1).try_as_row_major() {
         Some(r) => {
@@ -1651,7 +1651,7 @@ fn all_finite(u: MatRef<'_, f64>) -> bool {
             let mut chunks = s.chunks_exact(8);
             for c in &mut chunks {
                 for (a, &v) in acc.iter_mut().zip(c) {
-                    *a += v - v;
+                    *a += v * 0.0;
                 }
             }
             acc.iter().sum::<f64>() == 0.0 && chunks.remainder().iter().all(|v| v.is_finite())

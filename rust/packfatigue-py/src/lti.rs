@@ -2,7 +2,9 @@
 //! arrays (the Python layer makes them so); every build and step runs
 //! without the GIL.
 
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use packfatigue_core::lti::{DiscreteSystem, Integrator, LtiError, MatMut, MatRef, MethodChoice};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
