@@ -1557,33 +1557,45 @@ impl Integrator {
         for &i in &p1.keep_pos {
             s1.push(rows[i].take().expect("each kept state once"));
         }
-        let mut y1 = vec![0.0; p * len];
-        {
-            let y0 = y.rb_mut();
-            let y1m = MatMut::from_row_major_slice_mut(&mut y1, p, len);
-            let run0 = move || p0.integ.push_rows(u, y0, s0);
-            let run1 = move || p1.integ.push_rows(u, y1m, s1);
-            if len * self.sys.n >= PARALLEL_MIN_WORK {
+        // in blocks of samples: both groups step a block (in parallel for
+        // long inputs), the second's outputs go to a block-sized scratch
+        // that is then added, so no whole-length buffer is allocated
+        const BLOCK_SAMPLES: usize = 16384;
+        let parallel = len * self.sys.n >= PARALLEL_MIN_WORK;
+        let mut y1 = vec![0.0; p * BLOCK_SAMPLES.min(len)];
+        let mut b0 = 0;
+        while b0 < len {
+            let bl = BLOCK_SAMPLES.min(len - b0);
+            let ub = u.subcols(b0, bl);
+            let y0 = y.rb_mut().subcols_mut(b0, bl);
+            let y1m = MatMut::from_row_major_slice_mut(&mut y1[..p * bl], p, bl);
+            let sb0: Vec<MatMut<'_, f64>> = s0.iter_mut().map(|r| r.rb_mut().subcols_mut(b0, bl)).collect();
+            let sb1: Vec<MatMut<'_, f64>> = s1.iter_mut().map(|r| r.rb_mut().subcols_mut(b0, bl)).collect();
+            let (i0, i1) = (&mut p0.integ, &mut p1.integ);
+            let run0 = move || i0.push_rows(ub, y0, sb0);
+            let run1 = move || i1.push_rows(ub, y1m, sb1);
+            if parallel {
                 rayon::join(run0, run1);
             } else {
                 run0();
                 run1();
             }
-        }
-        for (i, add) in y1.chunks_exact(len.max(1)).enumerate().take(p) {
-            match y.rb_mut().subrows_mut(i, 1).try_as_row_major_mut() {
-                Some(d) => {
-                    for (o, a) in d.row_mut(0).as_slice_mut().iter_mut().zip(add) {
-                        *o += a;
+            for (i, add) in y1[..p * bl].chunks_exact(bl).enumerate() {
+                let mut d = y.rb_mut().subrows_mut(i, 1).subcols_mut(b0, bl);
+                match d.rb_mut().try_as_row_major_mut() {
+                    Some(d) => {
+                        for (o, a) in d.row_mut(0).as_slice_mut().iter_mut().zip(add) {
+                            *o += a;
+                        }
                     }
-                }
-                None => {
-                    let mut d = y.rb_mut().subrows_mut(i, 1);
-                    for (j, a) in add.iter().enumerate() {
-                        d[(0, j)] += a;
+                    None => {
+                        for (j, a) in add.iter().enumerate() {
+                            d[(0, j)] += a;
+                        }
                     }
                 }
             }
+            b0 += bl;
         }
     }
 

@@ -512,8 +512,9 @@ unsafe fn block_avx2(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], ou
     let up: Vec<*const f64> = u.iter().map(|r| r.as_ptr()).collect();
     let up = up.as_ptr();
     let op = out.as_mut_ptr();
-    // one vector of four blocks at a time through the chunk: the forcing
-    // of the next samples overlaps the recursion of this one
+    // one vector of four blocks at a time through the chunk, four samples
+    // per round: the forcing of the four (independent chains of fused
+    // multiply-adds) first, then the four steps of the recursion
     for g in 0..nbp / LANES {
         let o = g * LANES;
         let cg = bp.co.as_ptr().add(g * 4 * LANES);
@@ -526,24 +527,62 @@ unsafe fn block_avx2(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], ou
         let (ha, hb) = (bp.ha.as_ptr().add(g * m * LANES), bp.hb.as_ptr().add(g * m * LANES));
         let mut a = _mm256_loadu_pd(x.as_ptr().add(o));
         let mut b = _mm256_loadu_pd(x.as_ptr().add(nbp + o));
-        for i in 0..len {
-            let (mut fa, mut fb) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-            if m > 0 {
-                let u0 = _mm256_set1_pd(*(*up).add(i));
-                fa = _mm256_mul_pd(_mm256_loadu_pd(ha), u0);
-                fb = _mm256_mul_pd(_mm256_loadu_pd(hb), u0);
+        let forcing = |i: usize| -> (__m256d, __m256d) {
+            if m == 0 {
+                return (_mm256_setzero_pd(), _mm256_setzero_pd());
+            }
+            let u0 = _mm256_set1_pd(*(*up).add(i));
+            let mut fa = _mm256_mul_pd(_mm256_loadu_pd(ha), u0);
+            let mut fb = _mm256_mul_pd(_mm256_loadu_pd(hb), u0);
+            for k in 1..m {
+                let uk = _mm256_set1_pd(*(*up.add(k)).add(i));
+                fa = _mm256_fmadd_pd(_mm256_loadu_pd(ha.add(k * LANES)), uk, fa);
+                fb = _mm256_fmadd_pd(_mm256_loadu_pd(hb.add(k * LANES)), uk, fb);
+            }
+            (fa, fb)
+        };
+        let mut i = 0;
+        while i < len {
+            let r = (len - i).min(4);
+            let z = (_mm256_setzero_pd(), _mm256_setzero_pd());
+            let mut f = [z; 4];
+            if r == 4 && m > 0 {
+                // four interleaved chains, each in the order of `forcing`
+                let mut fa = [_mm256_setzero_pd(); 4];
+                let mut fb = [_mm256_setzero_pd(); 4];
+                let (h0a, h0b) = (_mm256_loadu_pd(ha), _mm256_loadu_pd(hb));
+                let r0 = *up;
+                for s in 0..4 {
+                    let u0 = _mm256_set1_pd(*r0.add(i + s));
+                    fa[s] = _mm256_mul_pd(h0a, u0);
+                    fb[s] = _mm256_mul_pd(h0b, u0);
+                }
                 for k in 1..m {
-                    let uk = _mm256_set1_pd(*(*up.add(k)).add(i));
-                    fa = _mm256_fmadd_pd(_mm256_loadu_pd(ha.add(k * LANES)), uk, fa);
-                    fb = _mm256_fmadd_pd(_mm256_loadu_pd(hb.add(k * LANES)), uk, fb);
+                    let rk = *up.add(k);
+                    let (hka, hkb) = (_mm256_loadu_pd(ha.add(k * LANES)), _mm256_loadu_pd(hb.add(k * LANES)));
+                    for s in 0..4 {
+                        let uk = _mm256_set1_pd(*rk.add(i + s));
+                        fa[s] = _mm256_fmadd_pd(hka, uk, fa[s]);
+                        fb[s] = _mm256_fmadd_pd(hkb, uk, fb[s]);
+                    }
+                }
+                for s in 0..4 {
+                    f[s] = (fa[s], fb[s]);
+                }
+            } else {
+                for (s, fs) in f.iter_mut().enumerate().take(r) {
+                    *fs = forcing(i + s);
                 }
             }
-            let na = _mm256_fmadd_pd(p11, a, _mm256_fmadd_pd(p12, b, fa));
-            let nb = _mm256_fmadd_pd(p21, a, _mm256_fmadd_pd(p22, b, fb));
-            a = na;
-            b = nb;
-            _mm256_storeu_pd(op.add(i * 2 * nbp + o), a);
-            _mm256_storeu_pd(op.add(i * 2 * nbp + nbp + o), b);
+            for (s, &(fa, fb)) in f.iter().enumerate().take(r) {
+                let na = _mm256_fmadd_pd(p11, a, _mm256_fmadd_pd(p12, b, fa));
+                let nb = _mm256_fmadd_pd(p21, a, _mm256_fmadd_pd(p22, b, fb));
+                a = na;
+                b = nb;
+                _mm256_storeu_pd(op.add((i + s) * 2 * nbp + o), a);
+                _mm256_storeu_pd(op.add((i + s) * 2 * nbp + nbp + o), b);
+            }
+            i += r;
         }
         _mm256_storeu_pd(x.as_mut_ptr().add(o), a);
         _mm256_storeu_pd(x.as_mut_ptr().add(nbp + o), b);
