@@ -334,19 +334,27 @@ def test_the_choice_is_automatic_and_reported():
         pf.simulate_lti(a_jordan, b, c, None, np.ones(10), fs_hz=10.0, method="complex-modal")
 
 
-def test_chunks_give_the_one_shot_result():
+@pytest.mark.parametrize("n", [6, 33])  # 33 states: split into two groups of 16-17
+def test_chunks_give_the_one_shot_result(n):
     rng = np.random.default_rng(3)
-    a = rng.normal(size=(6, 6))
-    a -= (np.max(np.linalg.eigvals(a).real) + 0.3) * np.eye(6)
-    b, c, d = rng.normal(size=(6, 2)), rng.normal(size=(3, 6)), rng.normal(size=(3, 2))
-    u = rng.normal(size=(2, 5000))
-    x0 = rng.normal(size=6)
+    a = rng.normal(size=(n, n))
+    a -= (np.max(np.linalg.eigvals(a).real) + 0.3) * np.eye(n)
+    b, c, d = rng.normal(size=(n, 2)), rng.normal(size=(3, n)), rng.normal(size=(3, 2))
+    u = rng.normal(size=(2, 40000))
+    x0 = rng.normal(size=n)
     y = pf.simulate_lti(a, b, c, d, u, fs_hz=50.0, x0=x0).outputs
     integ = LtiIntegrator.state_space(a, b, c, d, fs_hz=50.0, x0=x0)
+    assert integ.method == "complex-modal"
     assert np.allclose(integ.state, x0)
-    parts = [integ.push(u[:, s:e]) for s, e in [(0, 1), (1, 777), (777, 4100), (4100, 5000)]]
-    assert integ.samples == 5000
+    cuts = [(0, 1), (1, 777), (777, 4100), (4100, 21000), (21000, 40000)]
+    parts = [integ.push(u[:, s:e]) for s, e in cuts]
+    assert integ.samples == 40000
     assert rel(np.hstack(parts), y) < 1e-13
+    # the state after the pushes is the one the full-matrix stepping
+    # reaches (another method: no shared kernel)
+    ref = pf.simulate_lti(a, b, c, np.zeros((3, 2)), u, fs_hz=50.0, x0=x0, method="full",
+                          return_states=True).states[:, -1]
+    assert np.max(np.abs(integ.state - ref)) < 1e-9 * np.max(np.abs(ref))
 
 
 # ---------------------------------------------------------------------------
