@@ -31,7 +31,10 @@ def planar_xy(md):
     sh = md.shapes.reshape(-1, 6, len(md))
     v = np.abs(sh[:, 1]).sum(0)
     w = np.abs(sh[:, 2]).sum(0)
-    return (w > 10 * v) & ~md.is_rigid
+    total = np.abs(md.shapes).sum(0)
+    # w must carry the mode: in a torsion or axial mode both v and w are
+    # rounding noise (1e-16 of the shape), and noise can be 10x noise
+    return (w > 10 * v) & (w > 1e-3 * total) & ~md.is_rigid
 
 
 @pytest.mark.parametrize("method", ["dense", "lanczos"])
