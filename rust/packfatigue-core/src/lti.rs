@@ -1040,6 +1040,12 @@ impl Integrator {
     /// that [`Integrator::push`] also writes out; it is only available for
     /// modal and full stepping (whose internal coordinates are the user's).
     pub fn new(sys: DiscreteSystem, x0: Option<&[f64]>, keep: Vec<usize>) -> Result<Self, LtiError> {
+        Self::build(sys, x0, keep, true)
+    }
+
+    /// [`Integrator::new`]; `split` allows the split into two groups of
+    /// modes (a group is never split again).
+    fn build(sys: DiscreteSystem, x0: Option<&[f64]>, keep: Vec<usize>, split: bool) -> Result<Self, LtiError> {
         let n = sys.n;
         let x0 = match x0 {
             None => vec![0.0; n],
@@ -1079,7 +1085,7 @@ impl Integrator {
         let chunk = (131072 / n.max(1)).clamp(256, 8192);
         let mut parts = Vec::new();
         if let Transition::Blocks { n2, real, .. } = &sys.transition {
-            if n >= SPLIT_MIN_STATES {
+            if split && n >= SPLIT_MIN_STATES {
                 let groups = split_rows(*n2, real.len());
                 let n2_parts = [*n2 / 2, *n2 - *n2 / 2];
                 for (g, rows) in groups.iter().enumerate() {
@@ -1093,9 +1099,7 @@ impl Integrator {
                         }
                     }
                     let px0: Vec<f64> = rows.iter().map(|&r| x0_int[r]).collect();
-                    // a part is stepped whole (never split again)
-                    let mut integ = Integrator::new(sub, Some(&px0), pkeep)?;
-                    integ.parts.clear();
+                    let integ = Integrator::build(sub, Some(&px0), pkeep, false)?;
                     parts.push(Part {
                         integ,
                         rows: rows.clone(),
@@ -1104,11 +1108,15 @@ impl Integrator {
                 }
             }
         }
-        let blocks = if keep.is_empty() && sys.modal.is_none() {
+        // what steps this integrator itself: its groups, the modal kernel,
+        // the block kernel (complex modes never keep states), or the
+        // general loop on the full matrices with its n x chunk scratch
+        let blocks = if parts.is_empty() && sys.modal.is_none() {
             BlockKernel::new(&sys).map(Box::new)
         } else {
             None
         };
+        let general = parts.is_empty() && sys.modal.is_none() && blocks.is_none();
         Ok(Self {
             parts,
             blocks,
@@ -1119,7 +1127,7 @@ impl Integrator {
             samples: 0,
             keep,
             gb_keep,
-            buf: vec![0.0; n * chunk],
+            buf: if general { vec![0.0; n * chunk] } else { Vec::new() },
             chunk,
             sys,
         })
@@ -1238,10 +1246,13 @@ impl Integrator {
             self.step_modal(u, y, states);
             return;
         }
-        if self.blocks.is_some() && states.is_empty() {
+        if self.blocks.is_some() {
             self.step_blocks(u, y);
             return;
         }
+        let Transition::Full(phi) = &self.sys.transition else {
+            unreachable!("block transitions are stepped by the kernels")
+        };
         let (n, m, p) = (self.sys.n, self.sys.m, self.sys.p);
         let len = u.ncols();
         let mut ubuf = vec![0.0; m * self.chunk.min(len)];
@@ -1285,7 +1296,7 @@ impl Integrator {
                     }
                     *c = s;
                 }
-                step_into(&self.sys.transition, &self.xi, col0);
+                step_into(phi, &self.xi, col0);
             } else {
                 for (i, c) in col0.iter_mut().enumerate() {
                     let mut s = self.x0_int[i];
@@ -1298,7 +1309,7 @@ impl Integrator {
             }
             for i in 1..kc {
                 let (prev, cur) = data[(i - 1) * n..(i + 1) * n].split_at_mut(n);
-                step_into(&self.sys.transition, prev, cur);
+                step_into(phi, prev, cur);
             }
             self.xi.copy_from_slice(&data[(kc - 1) * n..kc * n]);
             for k in 0..m {
@@ -1694,42 +1705,14 @@ fn force_columns(out: &mut [f64], h: &[f64], u: &[f64], n: usize, m: usize) {
     }
 }
 
-/// `cur += Phi prev`.
+/// `cur += Phi prev`, `Phi` column-major.
 #[inline]
-fn step_into(tr: &Transition, prev: &[f64], cur: &mut [f64]) {
-    match tr {
-        Transition::Blocks {
-            n2,
-            p11,
-            p12,
-            p21,
-            p22,
-            real,
-        } => {
-            let n2 = *n2;
-            let (a_prev, rest) = prev.split_at(n2);
-            let (b_prev, r_prev) = rest.split_at(n2);
-            let (a_cur, rest) = cur.split_at_mut(n2);
-            let (b_cur, r_cur) = rest.split_at_mut(n2);
-            let r_prev = &r_prev[..real.len()];
-            let r_cur = &mut r_cur[..real.len()];
-            for j in 0..n2 {
-                let (a, b) = (a_prev[j], b_prev[j]);
-                a_cur[j] += p11[j] * a + p12[j] * b;
-                b_cur[j] += p21[j] * a + p22[j] * b;
-            }
-            for i in 0..real.len() {
-                r_cur[i] += real[i] * r_prev[i];
-            }
-        }
-        Transition::Full(phi) => {
-            let n = prev.len();
-            for (j, &x) in prev.iter().enumerate() {
-                let col = &phi[j * n..(j + 1) * n];
-                for (c, &pv) in cur.iter_mut().zip(col) {
-                    *c += pv * x;
-                }
-            }
+fn step_into(phi: &[f64], prev: &[f64], cur: &mut [f64]) {
+    let n = prev.len();
+    for (j, &x) in prev.iter().enumerate() {
+        let col = &phi[j * n..(j + 1) * n];
+        for (c, &pv) in cur.iter_mut().zip(col) {
+            *c += pv * x;
         }
     }
 }

@@ -196,6 +196,36 @@ fn run_generic(
     }
 }
 
+/// [`step_one`] for a vector of four modes whose coefficients start at `c`
+/// (`NC` vectors of four).
+///
+/// # Safety
+/// AVX2 and FMA must be available; `c` is valid for `NC * LANES` reads.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn step_lanes(
+    c: *const f64,
+    q: std::arch::x86_64::__m256d,
+    v: std::arch::x86_64::__m256d,
+    fp: std::arch::x86_64::__m256d,
+    f: std::arch::x86_64::__m256d,
+) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
+    use std::arch::x86_64::*;
+    let k = |idx: usize| _mm256_loadu_pd(c.add(idx * LANES));
+    let qn = _mm256_fmadd_pd(
+        k(0),
+        q,
+        _mm256_fmadd_pd(k(1), v, _mm256_fmadd_pd(k(6), f, _mm256_mul_pd(k(4), fp))),
+    );
+    let vn = _mm256_fmadd_pd(
+        k(2),
+        q,
+        _mm256_fmadd_pd(k(3), v, _mm256_fmadd_pd(k(7), f, _mm256_mul_pd(k(5), fp))),
+    );
+    (qn, vn)
+}
+
 /// The AVX2 + FMA copy: two vectors of four modes through four samples at
 /// a time, the same operations per mode in the same order.
 ///
@@ -225,7 +255,6 @@ unsafe fn run_avx2(
         let c1 = mp.co.as_ptr().add(g1 * NC * LANES);
         let l0 = mp.l.as_ptr().add(g0 * m * LANES);
         let l1 = mp.l.as_ptr().add(g1 * m * LANES);
-        let c = |p: *const f64, idx: usize| _mm256_loadu_pd(p.add(idx * LANES));
         let (mut a0, mut b0, mut fp0) = (
             _mm256_loadu_pd(x.as_ptr().add(o0)),
             _mm256_loadu_pd(x.as_ptr().add(nmp + o0)),
@@ -255,42 +284,8 @@ unsafe fn run_avx2(
                     f1 = _mm256_fmadd_pd(_mm256_loadu_pd(l1.add(k * LANES)), uk, f1);
                 }
             }
-            let q0 = _mm256_fmadd_pd(
-                c(c0, 0),
-                *a0,
-                _mm256_fmadd_pd(
-                    c(c0, 1),
-                    *b0,
-                    _mm256_fmadd_pd(c(c0, 6), f0, _mm256_mul_pd(c(c0, 4), *fp0)),
-                ),
-            );
-            let v0 = _mm256_fmadd_pd(
-                c(c0, 2),
-                *a0,
-                _mm256_fmadd_pd(
-                    c(c0, 3),
-                    *b0,
-                    _mm256_fmadd_pd(c(c0, 7), f0, _mm256_mul_pd(c(c0, 5), *fp0)),
-                ),
-            );
-            let q1 = _mm256_fmadd_pd(
-                c(c1, 0),
-                *a1,
-                _mm256_fmadd_pd(
-                    c(c1, 1),
-                    *b1,
-                    _mm256_fmadd_pd(c(c1, 6), f1, _mm256_mul_pd(c(c1, 4), *fp1)),
-                ),
-            );
-            let v1 = _mm256_fmadd_pd(
-                c(c1, 2),
-                *a1,
-                _mm256_fmadd_pd(
-                    c(c1, 3),
-                    *b1,
-                    _mm256_fmadd_pd(c(c1, 7), f1, _mm256_mul_pd(c(c1, 5), *fp1)),
-                ),
-            );
+            let (q0, v0) = step_lanes(c0, *a0, *b0, *fp0, f0);
+            let (q1, v1) = step_lanes(c1, *a1, *b1, *fp1, f1);
             (*a0, *b0, *fp0, *a1, *b1, *fp1) = (q0, v0, f0, q1, v1, f1);
         };
         let mut i = 0;
