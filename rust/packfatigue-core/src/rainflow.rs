@@ -6,8 +6,8 @@
 //! 1. **Turning points.** Reversals of the signal are detected on the fly.
 //!    Plateaus (repeated values) are collapsed onto their first sample. The
 //!    first and the last sample of the signal are turning points (ASTM
-//!    E1049-85). This stage is branch-free and skips monotone stretches 16
-//!    samples at a time.
+//!    E1049-85). This stage works on blocks of 64 samples by sign masks,
+//!    asking for the signal a few kilobytes ahead.
 //! 2. **Hysteresis gate** (optional). A reversal smaller than the gate `h`
 //!    is ignored: a turning point is confirmed only once the signal has come
 //!    back from it by at least `h`. Gating the turning points is the same as
@@ -18,6 +18,11 @@
 //!    closed and `B`, `C` are removed. What is left at the end is the
 //!    residue, which is counted by one of the [`Residue`] conventions. The
 //!    closed cycles are those of the ASTM E1049-85 three-point method.
+//!    On the damage-only path, the pairs the stack would close at once
+//!    (a range smaller than the one before it and no larger than the one
+//!    after it) are taken out of each chunk's turning points first, four at
+//!    a time, in up to three passes ([`prune_pairs`]); the stack sees what
+//!    is left.
 //!
 //! Cycles are handed to a [`CycleSink`]; nothing is materialised unless the
 //! sink does it.
@@ -484,8 +489,31 @@ impl Gate {
 /// Samples per chunk of the turning-point stage (fits in L1 with its
 /// buffers).
 const CHUNK: usize = 4096;
+/// At most this many passes of [`prune_pairs`] over a chunk's turning points.
+const PRUNE_PASSES: usize = 3;
 /// Samples per block of the branch-free turning-point scan.
 const BLK: usize = 64;
+
+/// How far ahead [samples] the block scans ask for the signal: a stream
+/// from memory is about twice as fast with it as with the hardware
+/// prefetcher alone on the machines measured (which stops at page ends).
+#[cfg(target_arch = "x86_64")]
+const PREFETCH: usize = 1024;
+
+/// Ask for the cache lines of the block `PREFETCH` samples ahead of `ptr`
+/// (a hint: it never faults, past the end of the signal included).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn prefetch_block(ptr: *const f64) {
+    use std::arch::x86_64::*;
+    let mut l = 0;
+    while l < BLK {
+        // SAFETY: a prefetch reads nothing architecturally and cannot fault;
+        // the address is only computed (wrapping), never dereferenced.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(ptr.wrapping_add(PREFETCH + l) as *const i8) };
+        l += 8;
+    }
+}
 
 /// Sign bits of the `BLK` steps `w[j+1] - w[j]` (bit j set when negative),
 /// and whether every step is finite and non-zero. `w` holds `BLK + 1`
@@ -500,6 +528,7 @@ fn step_masks(w: &[f64]) -> (u64, bool) {
         unsafe {
             use std::arch::x86_64::*;
             let ptr = w.as_ptr();
+            prefetch_block(ptr);
             let absmask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fff_ffff_ffff_ffff));
             let inf = _mm_set1_pd(f64::INFINITY);
             let zero = _mm_setzero_pd();
@@ -542,6 +571,7 @@ unsafe fn step_masks_avx2(w: &[f64]) -> (u64, bool) {
     use std::arch::x86_64::*;
     debug_assert!(w.len() > BLK);
     let ptr = w.as_ptr();
+    prefetch_block(ptr);
     let absmask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fff_ffff_ffff_ffff));
     let inf = _mm256_set1_pd(f64::INFINITY);
     let zero = _mm256_setzero_pd();
@@ -559,6 +589,48 @@ unsafe fn step_masks_avx2(w: &[f64]) -> (u64, bool) {
         j += 4;
     }
     (signs, _mm256_movemask_pd(good) == 15)
+}
+
+/// [`step_masks_avx2`] that also writes the turning points of the block:
+/// with `dirbit` the sign bit of the step before `w[0]`, the values `w[j]`
+/// (`j < BLK`) where the sign of the step changes are packed to `out`,
+/// and their number is returned with the sign bits and the check. When the
+/// check fails, what was written is junk.
+///
+/// # Safety
+/// The CPU must support AVX2; `w` must hold at least `BLK + 1` samples and
+/// `out` room for `BLK + 4` values.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,popcnt")]
+unsafe fn turning_points_avx2(w: &[f64], dirbit: u64, out: *mut f64) -> (u64, bool, usize) {
+    use std::arch::x86_64::*;
+    let (signs, good) = step_masks_avx2(w);
+    if !good {
+        return (signs, false, 0);
+    }
+    // bit j: w[j] turns (the sign of step j differs from that of step j - 1)
+    let rev = signs ^ ((signs << 1) | dirbit);
+    let ptr = w.as_ptr();
+    let mut k = 0usize;
+    if rev.count_ones() >= 12 {
+        // many: four lanes at a time, packed by the table
+        let mut j = 0;
+        while j < BLK {
+            let bits = ((rev >> j) & 15) as i32;
+            _mm256_storeu_pd(out.add(k), pack_lanes(_mm256_loadu_pd(ptr.add(j)), bits));
+            k += bits.count_ones() as usize;
+            j += 4;
+        }
+    } else {
+        // few (smooth signals): one by one
+        let mut r = rev;
+        while r != 0 {
+            *out.add(k) = *ptr.add(r.trailing_zeros() as usize);
+            k += 1;
+            r &= r - 1;
+        }
+    }
+    (signs, true, k)
 }
 
 /// [`Stack::push_reversals_fast`] compiled with AVX2.
@@ -643,6 +715,171 @@ unsafe fn push_reversals_fast_avx2<S: CycleSink>(st: &mut Stack, vals: &[f64], s
     sink.flush();
 }
 
+/// Take out of the alternating turning points `y` (`m` of them) every pair
+/// `y[i], y[i+1]` (`1 <= i <= m - 3`) whose range is smaller than the range
+/// before it and no larger than the range after it:
+/// `r_i < r_{i-1}` and `r_i <= r_{i+1}` with `r_j = |y[j+1] - y[j]|`.
+/// Their ranges are written to `closed`, the points left to `out` (both
+/// must hold `y.len() + 4` values). Returns how many points are left and
+/// how many ranges were taken.
+///
+/// Every such pair is a cycle the four-point stack closes itself, and
+/// taking it out first changes none of the stack's other cycles nor its
+/// residue:
+/// - When `y[i+2]` is pushed, `y[i]` and `y[i+1]` are the top two points of
+///   the stack: `y[i+1]` was pushed just before, and `y[i]` could only have
+///   gone as the second point of a cycle closed by `y[i+1]`, whose range
+///   is at least `r_{i-1} > r_i`, which the rule refuses. The point under
+///   `y[i]` is at least as far from it as `y[i-1]` (the stack only ever
+///   removes pairs lying inside their neighbours), so the rule closes
+///   `y[i]-y[i+1]` at once.
+/// - `y[i+2]` lies beyond `y[i]` (as `r_{i+1} >= r_i`), so every cycle
+///   `y[i]` closed on its push, `y[i+2]` closes as well on the shortened
+///   sequence, and the cycles it closes after the pair are the same.
+///
+/// Two such pairs never share a point (`r_{i-1} <= r_i` and `r_i < r_{i-1}`
+/// exclude each other), so the pairs are found independently. On white
+/// noise about a third of the ranges go this way, at a small fraction of the
+/// cost of a push to the stack. Used on the fast (damage) path only: the
+/// cycles come out in another order than the stack's.
+fn prune_pairs(y: &[f64], out: &mut [f64], closed: &mut [f64]) -> (usize, usize) {
+    let m = y.len();
+    assert!(out.len() >= m + 4 && closed.len() >= m + 4);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if m >= 8 && have_avx2() {
+            // SAFETY: AVX2 was detected at run time; the lengths were checked.
+            return unsafe { prune_pairs_avx2(y, out, closed) };
+        }
+    }
+    prune_pairs_from(y, out, closed, 1, 1, 0, false)
+}
+
+/// [`prune_pairs`] from pair `i0` on, with `w` points and `k` ranges
+/// written so far and `cut` whether `y[i0]` goes (the pair `i0 - 1` was
+/// taken). One pair at a time, without branches.
+fn prune_pairs_from(
+    y: &[f64],
+    out: &mut [f64],
+    closed: &mut [f64],
+    i0: usize,
+    w: usize,
+    k: usize,
+    cut: bool,
+) -> (usize, usize) {
+    let m = y.len();
+    if m < 4 {
+        out[..m].copy_from_slice(y);
+        return (m, 0);
+    }
+    out[0] = y[0];
+    let (mut w, mut k, mut cut) = (w, k, cut);
+    // y1 y2 = y[i], y[i+1]; ranges ra = r_{i-1}, rb = r_i
+    let (mut y1, mut y2) = (y[i0], y[i0 + 1]);
+    let mut ra = (y1 - y[i0 - 1]).abs();
+    let mut rb = (y2 - y1).abs();
+    for i in i0..m - 2 {
+        let y3 = y[i + 2];
+        let rc = (y3 - y2).abs();
+        let take = (rb < ra) & (rb <= rc);
+        closed[k] = rb;
+        k += take as usize;
+        out[w] = y1;
+        w += !(take | cut) as usize;
+        cut = take;
+        (y1, y2, ra, rb) = (y2, y3, rb, rc);
+    }
+    // the last two points: y[m-2] (gone if the last pair was taken), y[m-1]
+    out[w] = y1;
+    w += !cut as usize;
+    out[w] = y2;
+    (w + 1, k)
+}
+
+/// `PACK[b]`: the 32-bit lane pairs of the `f64` lanes set in `b`, moved to
+/// the front (an AVX2 `vpermps` index vector for packing lanes by a mask).
+#[cfg(target_arch = "x86_64")]
+const PACK: [[i32; 8]; 16] = {
+    let mut t = [[0i32; 8]; 16];
+    let mut b = 0;
+    while b < 16 {
+        let mut o = 0;
+        let mut l: usize = 0;
+        while l < 4 {
+            if b & (1 << l) != 0 {
+                t[b][2 * o] = 2 * l as i32;
+                t[b][2 * o + 1] = 2 * l as i32 + 1;
+                o += 1;
+            }
+            l += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// The lanes of `v` set in the 4-bit mask `bits`, moved to the front (the
+/// others are junk).
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn pack_lanes(v: std::arch::x86_64::__m256d, bits: i32) -> std::arch::x86_64::__m256d {
+    use std::arch::x86_64::*;
+    let idx = _mm256_loadu_si256(PACK[(bits & 15) as usize].as_ptr() as *const __m256i);
+    _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), idx))
+}
+
+/// [`prune_pairs`] four pairs at a time with AVX2: the rule as a lane mask,
+/// the ranges taken and the points left packed by a table of lane
+/// permutations. The same output as [`prune_pairs_from`], to the bit.
+///
+/// # Safety
+/// The CPU must support AVX2; `y` must hold at least 8 points, `out` and
+/// `closed` at least `y.len() + 4`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,popcnt")]
+unsafe fn prune_pairs_avx2(y: &[f64], out: &mut [f64], closed: &mut [f64]) -> (usize, usize) {
+    use std::arch::x86_64::*;
+    let m = y.len();
+    debug_assert!(m >= 8 && out.len() >= m + 4 && closed.len() >= m + 4);
+    let yp = y.as_ptr();
+    let op = out.as_mut_ptr();
+    let cp = closed.as_mut_ptr();
+    let absm = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fff_ffff_ffff_ffff));
+    let pack = |v: __m256d, bits: i32| pack_lanes(v, bits);
+    *op = *yp;
+    let (mut w, mut k) = (1usize, 0usize);
+    let mut carry = 0i32;
+    let mut i = 1usize;
+    // pairs i..i+4 read y[i-1..i+6]
+    while i + 6 <= m {
+        let a = _mm256_loadu_pd(yp.add(i - 1));
+        let b = _mm256_loadu_pd(yp.add(i));
+        let c = _mm256_loadu_pd(yp.add(i + 1));
+        let d = _mm256_loadu_pd(yp.add(i + 2));
+        let rprev = _mm256_and_pd(_mm256_sub_pd(b, a), absm);
+        let r = _mm256_and_pd(_mm256_sub_pd(c, b), absm);
+        let rnext = _mm256_and_pd(_mm256_sub_pd(d, c), absm);
+        let take = _mm256_and_pd(
+            _mm256_cmp_pd::<_CMP_LT_OQ>(r, rprev),
+            _mm256_cmp_pd::<_CMP_LE_OQ>(r, rnext),
+        );
+        let tb = _mm256_movemask_pd(take);
+        // SAFETY: k + 4 <= i + 3 <= m + 4 and w + 4 <= i + 4 <= m + 4
+        _mm256_storeu_pd(cp.add(k), pack(r, tb));
+        k += tb.count_ones() as usize;
+        let keep = !(tb | (tb << 1) | carry) & 15;
+        _mm256_storeu_pd(op.add(w), pack(b, keep));
+        w += keep.count_ones() as usize;
+        carry = (tb >> 3) & 1;
+        i += 4;
+    }
+    prune_pairs_from(y, out, closed, i, w, k, carry != 0)
+}
+
 /// Whether the AVX2 scan can be used on this CPU.
 fn have_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -666,6 +903,9 @@ pub struct Counter {
     n: u64,
     buf_v: Vec<f64>,
     buf_i: Vec<u64>,
+    /// The other buffer of [`prune_pairs`], and the ranges it takes out.
+    buf_w: Vec<f64>,
+    pruned: Vec<f64>,
     /// Set by a bad sample: the counter refuses to go on.
     poisoned: Option<RainflowError>,
     avx2: bool,
@@ -692,8 +932,10 @@ impl Counter {
             gate: None,
             hysteresis,
             n: 0,
-            buf_v: vec![0.0; CHUNK + 1],
+            buf_v: vec![0.0; CHUNK + 5],
             buf_i: vec![0; CHUNK + 1],
+            buf_w: vec![0.0; CHUNK + 5],
+            pruned: vec![0.0; CHUNK + 5],
             poisoned: None,
             avx2: have_avx2(),
         })
@@ -783,17 +1025,31 @@ impl Counter {
                     })
                 }
             };
-            let (bv, bi) = (&self.buf_v[..nrev], &self.buf_i[..nrev]);
             match self.gate.as_mut() {
-                None if S::FAST => self.stack.push_reversals_fast(bv, sink),
+                None if S::FAST => {
+                    // the cycles no push would leave on the stack first
+                    // (passes alternate between the two buffers)
+                    let mut m = nrev;
+                    let (mut from, mut to) = (&mut self.buf_v, &mut self.buf_w);
+                    for _ in 0..PRUNE_PASSES {
+                        let (left, k) = prune_pairs(&from[..m], to, &mut self.pruned);
+                        sink.ranges(&self.pruned[..k]);
+                        m = left;
+                        std::mem::swap(&mut from, &mut to);
+                        if 8 * k < m {
+                            break;
+                        }
+                    }
+                    self.stack.push_reversals_fast(&from[..m], sink)
+                }
                 None => {
                     for k in 0..nrev {
-                        self.stack.push_reversal(bv[k], bi[k], sink);
+                        self.stack.push_reversal(self.buf_v[k], self.buf_i[k], sink);
                     }
                 }
                 Some(g) => {
                     for k in 0..nrev {
-                        g.feed(bv[k], bi[k], &mut self.stack, sink);
+                        g.feed(self.buf_v[k], self.buf_i[k], &mut self.stack, sink);
                     }
                 }
             }
@@ -867,6 +1123,30 @@ impl Counter {
         // sign of the step changes, found from bit masks.
         while p + BLK <= len {
             let w = &x[p - 1..p + BLK];
+            // Values only, with AVX2: the turning points packed by lanes.
+            #[cfg(target_arch = "x86_64")]
+            if !IDX && avx2 {
+                let dirbit = (dir < 0.0) as u64;
+                // SAFETY: AVX2 was detected at run time; w holds BLK + 1
+                // samples; k + BLK + 4 <= p + BLK + 4 <= len + 4 < bv.len()
+                let (signs, good, nrev) = unsafe {
+                    debug_assert!(k + BLK + 4 <= bv.len());
+                    turning_points_avx2(w, dirbit, bv.as_mut_ptr().add(k))
+                };
+                if good {
+                    // w[0] turning is `last`, equal in value
+                    k += nrev;
+                    last = x[p + BLK - 1];
+                    last_i = base + (p + BLK - 1) as u64;
+                    dir = if (signs >> 63) & 1 == 1 { -1.0 } else { 1.0 };
+                } else {
+                    for q in p..p + BLK {
+                        scalar!(q);
+                    }
+                }
+                p += BLK;
+                continue;
+            }
             #[cfg(target_arch = "x86_64")]
             let (signs, good) = if avx2 {
                 // SAFETY: AVX2 was detected at run time; w holds BLK + 1 samples
@@ -1155,6 +1435,120 @@ mod tests {
             }
             // SAFETY: AVX2 detected above
             assert_eq!(step_masks(&w), unsafe { step_masks_avx2(&w) }, "window {t}");
+        }
+    }
+
+    /// Alternating turning points: steps of alternating sign, of integer
+    /// sizes 1..=4 (many ties) or continuous sizes.
+    fn alternating(len: usize, seed: u64, ties: bool) -> Vec<f64> {
+        let mut s = seed.wrapping_mul(2654435761).wrapping_add(7);
+        let mut u = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut y = vec![0.0f64; len];
+        for j in 1..len {
+            let size = if ties {
+                (u() * 4.0).floor() + 1.0
+            } else {
+                u() * 3.0 + 1e-3
+            };
+            y[j] = y[j - 1] + if j % 2 == 0 { size } else { -size };
+        }
+        y
+    }
+
+    /// Sorted bit patterns of the full-cycle ranges and the residue left
+    /// by the stack, pushing `y` one turning point at a time.
+    fn stack_result(y: &[f64]) -> (Vec<u64>, Vec<f64>) {
+        let mut st = Stack::new();
+        let mut l = CycleList::default();
+        for (j, &v) in y.iter().enumerate() {
+            st.push_reversal(v, j as u64, &mut l);
+        }
+        let mut r: Vec<u64> = (0..l.len()).map(|k| (l.to[k] - l.from[k]).abs().to_bits()).collect();
+        r.sort_unstable();
+        (r, st.values().to_vec())
+    }
+
+    #[test]
+    fn pruned_pairs_are_cycles_the_stack_closes() {
+        for seed in 0..400u64 {
+            let len = (seed as usize * 7) % 300;
+            let y = alternating(len, seed, seed % 2 == 0);
+            let (want, residue) = stack_result(&y);
+            // one, two and three passes, then the stack on what is left
+            for passes in 1..=3 {
+                let mut cur = y.clone();
+                let mut got: Vec<u64> = Vec::new();
+                for _ in 0..passes {
+                    let mut out = vec![0.0; cur.len() + 4];
+                    let mut closed = vec![0.0; cur.len() + 4];
+                    let (m, k) = prune_pairs(&cur, &mut out, &mut closed);
+                    assert_eq!(cur.len(), m + 2 * k, "two points per pair (seed {seed})");
+                    got.extend(closed[..k].iter().map(|r| r.to_bits()));
+                    out.truncate(m);
+                    cur = out;
+                }
+                let (rest, res) = stack_result(&cur);
+                got.extend(rest);
+                got.sort_unstable();
+                assert_eq!(got, want, "cycles, seed {seed}, {passes} passes");
+                assert_eq!(res, residue, "residue, seed {seed}, {passes} passes");
+            }
+        }
+    }
+
+    #[test]
+    fn prune_scalar_and_avx2_agree() {
+        if !have_avx2() {
+            return;
+        }
+        for seed in 0..300u64 {
+            let y = alternating(8 + (seed as usize * 13) % 500, seed, seed % 3 == 0);
+            let n = y.len();
+            let (mut o1, mut c1) = (vec![0.0; n + 4], vec![0.0; n + 4]);
+            let (mut o2, mut c2) = (vec![0.0; n + 4], vec![0.0; n + 4]);
+            let (m1, k1) = prune_pairs_from(&y, &mut o1, &mut c1, 1, 1, 0, false);
+            // SAFETY: AVX2 detected above; y holds at least 8 points
+            let (m2, k2) = unsafe { prune_pairs_avx2(&y, &mut o2, &mut c2) };
+            assert_eq!((m1, k1), (m2, k2), "seed {seed}");
+            assert_eq!(o1[..m1], o2[..m2], "points, seed {seed}");
+            assert_eq!(c1[..k1], c2[..k2], "ranges, seed {seed}");
+        }
+    }
+
+    #[test]
+    fn packed_turning_points_match_the_mask_scan() {
+        if !have_avx2() {
+            return;
+        }
+        let mut s = 99u64;
+        for t in 0..3000 {
+            let mut w: Vec<f64> = (0..=BLK)
+                .map(|_| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    let v = ((s >> 33) % 9) as f64 - 4.0;
+                    if t % 2 == 0 {
+                        v + ((s >> 20) % 1000) as f64 * 1e-3
+                    } else {
+                        v
+                    }
+                })
+                .collect();
+            if t % 7 == 0 {
+                w[(t / 7) % BLK] = f64::NAN;
+            }
+            let dirbit = (t % 4 == 1) as u64;
+            let mut out = vec![0.0; BLK + 4];
+            // SAFETY: AVX2 detected above; the sizes are as required
+            let (signs, good, k) = unsafe { turning_points_avx2(&w, dirbit, out.as_mut_ptr()) };
+            assert_eq!((signs, good), step_masks(&w), "window {t}");
+            if good {
+                let rev = signs ^ ((signs << 1) | dirbit);
+                let want: Vec<f64> = (0..BLK).filter(|&j| (rev >> j) & 1 == 1).map(|j| w[j]).collect();
+                assert_eq!(out[..k], want[..], "window {t}");
+            }
         }
     }
 
