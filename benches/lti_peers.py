@@ -186,6 +186,10 @@ def coupled_case(steps, repeat, with_lsim):
     n_road = int(10 * fs)
     t_road, _ = best_time(lambda: pf.simulate_lti(a, b, c, d, u[:, :n_road], fs_hz=fs), repeat)
     print(f"  one 10 s road at {fs:.0f} Hz ({n_road} steps)        {t_road * 1e3:8.1f} ms")
+    # ten samples of input, then silence: the states decay towards zero
+    quiet = np.where(np.arange(steps) < 10, u, 0.0)
+    t_q, _ = best_time(lambda: pf.simulate_lti(a, b, c, d, quiet, fs_hz=fs), repeat)
+    print(f"  same, input zero after 10 samples (decay)  {t_q:8.3f} s   ({t_q / t_pf:.2f}x the noise case)")
 
 
 def main():

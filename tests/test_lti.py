@@ -464,3 +464,37 @@ def test_rigid_body_mode_integrates_the_force_twice():
     assert rel(r.modal[0], t**3 / 6) < 1e-12
     assert rel(r.modal_velocity[0], t**2 / 2) < 1e-12
     assert rel(r.acceleration[0], t) < 1e-12
+
+
+# ---------------------------------------------------------------------------
+# decaying states
+
+
+def _subnormal(y):
+    y = np.asarray(y)
+    return (y != 0) & (np.abs(y) < np.finfo(float).tiny)
+
+
+@pytest.mark.parametrize("method", ["auto", "full"])
+def test_decaying_states_reach_zero_not_subnormal_numbers(method):
+    # a free vibration decaying by e^-785 over the run: without the flush
+    # of tiny states its tail would be subnormal (and every step on it
+    # some 100x slower); the response itself is the closed form
+    f_hz, z, fs, n = 50.0, 0.5, 1000.0, 6000
+    w = 2 * np.pi * f_hz
+    a = np.array([[0.0, 1.0], [-w * w, -2 * z * w]])
+    b = np.array([[0.0], [1.0]])
+    x0 = np.array([1e-3, 0.0])
+    r = pf.simulate_lti(a, b, np.eye(2), np.zeros((2, 1)), np.zeros((1, n)), fs_hz=fs, x0=x0, method=method)
+    y = r.outputs
+    assert not _subnormal(y).any()
+    assert np.all(y[:, -100:] == 0.0)
+    t = np.arange(n) / fs
+    x_ref = np.array([scipy.linalg.expm(a * tk) @ x0 for tk in t[:400]]).T
+    assert np.max(np.abs(y[:, :400] - x_ref)) < 1e-9 * np.max(np.abs(x_ref))
+
+
+def test_decaying_modes_reach_zero_not_subnormal_numbers():
+    r = one_mode(np.zeros(6000), 1000.0, 50.0, 0.5, q0=[1e-3], qdot0=[0.0], modal_velocity=True)
+    assert not _subnormal(r.modal).any() and not _subnormal(r.modal_velocity).any()
+    assert np.all(r.modal[0, -100:] == 0.0)

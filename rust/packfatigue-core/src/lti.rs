@@ -1705,7 +1705,7 @@ fn force_columns(out: &mut [f64], h: &[f64], u: &[f64], n: usize, m: usize) {
     }
 }
 
-/// `cur += Phi prev`, `Phi` column-major.
+/// `cur += Phi prev`, `Phi` column-major, then [`crate::lti_kernel::flush`]ed.
 #[inline]
 fn step_into(phi: &[f64], prev: &[f64], cur: &mut [f64]) {
     let n = prev.len();
@@ -1714,6 +1714,10 @@ fn step_into(phi: &[f64], prev: &[f64], cur: &mut [f64]) {
         for (c, &pv) in cur.iter_mut().zip(col) {
             *c += pv * x;
         }
+    }
+    // no subnormal states (see lti_kernel::TINY)
+    for c in cur.iter_mut() {
+        *c = crate::lti_kernel::flush(*c);
     }
 }
 

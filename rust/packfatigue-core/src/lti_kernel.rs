@@ -147,15 +147,51 @@ fn have_avx2() -> bool {
     }
 }
 
+/// States smaller than this in magnitude are set to zero after each step.
+///
+/// A state decaying under zero input (a drive padded with zeros, the end of
+/// a road) would otherwise reach the subnormal numbers below 2.2e-308, on
+/// which every arithmetic operation is some 100 times slower: a whole
+/// simulation ran 24x slower. Nothing in a simulation in SI units is
+/// meaningful at 1e-250, and a state cannot go from above it to subnormal
+/// in one step unless its mode decays by 1e-58 per step. NaN is kept.
+pub(crate) const TINY: f64 = 1e-250;
+
+/// `x`, or zero if `|x| < TINY` (see [`TINY`]).
+#[inline(always)]
+pub(crate) fn flush(x: f64) -> f64 {
+    if x.abs() < TINY {
+        0.0
+    } else {
+        x
+    }
+}
+
+/// [`flush`] on four lanes: the same results, bit for bit.
+///
+/// # Safety
+/// AVX must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn flush4(x: std::arch::x86_64::__m256d) -> std::arch::x86_64::__m256d {
+    use std::arch::x86_64::*;
+    let abs = _mm256_and_pd(x, _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fff_ffff_ffff_ffff)));
+    // ordered: false for NaN, which is kept
+    let small = _mm256_cmp_pd::<_CMP_LT_OQ>(abs, _mm256_set1_pd(TINY));
+    _mm256_andnot_pd(small, x)
+}
+
 /// One step of one mode, the order both copies use:
 /// `q' = p11 q + (p12 v + (gb0 f + ga0 f_prev))` with fused multiply-adds,
 /// innermost first (and likewise `v'`): the state terms come last so that
 /// the dependency on the previous step is one or two fused operations.
+/// Then both are [`flush`]ed.
 #[inline(always)]
 fn step_one(c: &[f64; NC], q: f64, v: f64, fp: f64, f: f64) -> (f64, f64) {
     let qn = c[0].mul_add(q, c[1].mul_add(v, c[6].mul_add(f, c[4] * fp)));
     let vn = c[2].mul_add(q, c[3].mul_add(v, c[7].mul_add(f, c[5] * fp)));
-    (qn, vn)
+    (flush(qn), flush(vn))
 }
 
 /// The portable copy: mode by mode.
@@ -223,7 +259,7 @@ unsafe fn step_lanes(
         q,
         _mm256_fmadd_pd(k(3), v, _mm256_fmadd_pd(k(7), f, _mm256_mul_pd(k(5), fp))),
     );
-    (qn, vn)
+    (flush4(qn), flush4(vn))
 }
 
 /// The AVX2 + FMA copy: two vectors of four modes through four samples at
@@ -461,12 +497,13 @@ impl BlockPath {
 }
 
 /// One step of one block, the order both copies use:
-/// `a' = p11 a + (p12 b + fa)`, `b' = p21 a + (p22 b + fb)`, fused.
+/// `a' = p11 a + (p12 b + fa)`, `b' = p21 a + (p22 b + fb)`, fused, then
+/// [`flush`]ed.
 #[inline(always)]
 fn block_one(c: &[f64; 4], a: f64, b: f64, fa: f64, fb: f64) -> (f64, f64) {
     (
-        c[0].mul_add(a, c[1].mul_add(b, fa)),
-        c[2].mul_add(a, c[3].mul_add(b, fb)),
+        flush(c[0].mul_add(a, c[1].mul_add(b, fa))),
+        flush(c[2].mul_add(a, c[3].mul_add(b, fb))),
     )
 }
 
@@ -570,8 +607,8 @@ unsafe fn block_avx2(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], ou
                 }
             }
             for (s, &(fa, fb)) in f.iter().enumerate().take(r) {
-                let na = _mm256_fmadd_pd(p11, a, _mm256_fmadd_pd(p12, b, fa));
-                let nb = _mm256_fmadd_pd(p21, a, _mm256_fmadd_pd(p22, b, fb));
+                let na = flush4(_mm256_fmadd_pd(p11, a, _mm256_fmadd_pd(p12, b, fa)));
+                let nb = flush4(_mm256_fmadd_pd(p21, a, _mm256_fmadd_pd(p22, b, fb)));
                 a = na;
                 b = nb;
                 _mm256_storeu_pd(op.add((i + s) * 2 * nbp + o), a);

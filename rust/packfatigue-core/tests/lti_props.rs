@@ -404,3 +404,33 @@ fn strided_inputs_give_the_same_bits() {
         }
     }
 }
+
+/// Whether `x` is subnormal (non-zero and below the smallest normal).
+fn subnormal(x: f64) -> bool {
+    x != 0.0 && x.abs() < f64::MIN_POSITIVE
+}
+
+/// A state decaying under zero input goes to exactly zero instead of
+/// through the subnormal numbers (on which arithmetic is some 100x slower),
+/// and both copies of each kernel still give the same bits.
+#[test]
+fn decaying_states_are_flushed_to_zero_in_both_copies() {
+    let len = 4000;
+    // one impulse, then nothing: |state| falls by about 0.6 per step
+    let u: Vec<f64> = (0..len).map(|i| if i == 0 { 1.0 } else { 0.0 }).collect();
+    let blocks = vec![[0.55, 0.2, -0.2, 0.55], [0.6, 0.0, 0.0, 0.3]];
+    let (a, b) = packfatigue_core::lti_kernel::run_blocks_both_for_tests(&blocks, &[1.0, 0.5], &[0.3, 1.0], 1, &u);
+    assert_eq!(a.len(), 4 * len);
+    assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(!a.iter().any(|&x| subnormal(x)), "a block state went subnormal");
+    assert!(
+        a[a.len() - 4..].iter().all(|&x| x == 0.0),
+        "the states should have reached zero"
+    );
+    // the modal kernel: p11 p12 p21 p22 ga0 ga1 gb0 gb1
+    let coeffs = vec![[0.6, 0.01, -0.3, 0.5, 0.1, 0.2, 0.05, 0.1]; 3];
+    let (a, b) = packfatigue_core::lti_kernel::run_both_for_tests(&coeffs, &[1.0, 0.7, -0.4], 1, &u);
+    assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(!a.iter().any(|&x| subnormal(x)), "a modal state went subnormal");
+    assert!(a.iter().rev().take(6).all(|&x| x == 0.0));
+}
