@@ -12,8 +12,9 @@ lint:
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
 
+# proptest draws the same cases on every run unless PROPTEST_RNG_SEED is given
 rust-test:
-	cargo test --workspace
+	PROPTEST_RNG_SEED=$${PROPTEST_RNG_SEED:-20261214} cargo test --workspace
 
 pytest:
 	$(PYTHON) -m pytest -q

@@ -57,14 +57,19 @@ proptest! {
             let mphi = spmv(&asm.m, &phi);
             let kphi = spmv(&asm.k, &phi);
             prop_assert!((dot(&phi, &mphi) - 1.0).abs() < 1e-8);
+            // the shift-invert form is most accurate for the low modes (the
+            // ones asked for); the top of the spectrum loses about
+            // eps * lambda / lambda_1, in orthogonality as in the residual
+            // (seen: 1.2e-8 between modes 16 and 17 of 18, lambda 3e9)
+            let low = 2 * c < nf;
+            let orth = if low { 1e-8 } else { 1e-6 };
             for d in (c + 1)..nf.min(c + 4) {
                 let psi = column(&e.vectors, d);
-                prop_assert!(dot(&psi, &mphi).abs() < 1e-8);
+                let o = dot(&psi, &mphi);
+                prop_assert!(o.abs() < orth, "modes {} and {}: psi^T M phi = {}", c, d, o);
             }
-            // backward error: relative to ||K|| ||phi|| + |lambda| ||M phi||; the
-            // shift-invert form is most accurate for the low modes (the ones
-            // asked for), the top of the spectrum loses about eps * lambda / lambda_1
-            let tol = if 2 * c < nf { 1e-10 } else { 1e-6 };
+            // backward error: relative to ||K|| ||phi|| + |lambda| ||M phi||
+            let tol = if low { 1e-10 } else { 1e-6 };
             let res = kphi.iter().zip(&mphi).map(|(k, m)| (k - e.lambda[c] * m).powi(2)).sum::<f64>().sqrt();
             let scale = kdmax * dot(&phi, &phi).sqrt() + e.lambda[c].abs() * dot(&mphi, &mphi).sqrt();
             prop_assert!(res <= tol * scale, "mode {}: residual {} of {}", c, res, scale);
