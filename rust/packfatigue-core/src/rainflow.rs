@@ -1414,6 +1414,12 @@ mod tests {
         by
     }
 
+    /// A step of the 64-bit LCG the tests draw their windows from.
+    fn lcg(s: &mut u64) -> u64 {
+        *s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        *s
+    }
+
     #[test]
     fn sse2_and_avx2_scans_agree() {
         if !have_avx2() {
@@ -1421,12 +1427,7 @@ mod tests {
         }
         let mut s = 12345u64;
         for t in 0..2000 {
-            let mut w: Vec<f64> = (0..=BLK)
-                .map(|_| {
-                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                    ((s >> 33) % 7) as f64 - 3.0
-                })
-                .collect();
+            let mut w: Vec<f64> = (0..=BLK).map(|_| ((lcg(&mut s) >> 33) % 7) as f64 - 3.0).collect();
             if t % 3 == 0 {
                 w[(t / 3) % BLK] = f64::NAN;
             }
@@ -1442,10 +1443,7 @@ mod tests {
     /// sizes 1..=4 (many ties) or continuous sizes.
     fn alternating(len: usize, seed: u64, ties: bool) -> Vec<f64> {
         let mut s = seed.wrapping_mul(2654435761).wrapping_add(7);
-        let mut u = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut u = || (lcg(&mut s) >> 11) as f64 / (1u64 << 53) as f64;
         let mut y = vec![0.0f64; len];
         for j in 1..len {
             let size = if ties {
@@ -1527,10 +1525,10 @@ mod tests {
         for t in 0..3000 {
             let mut w: Vec<f64> = (0..=BLK)
                 .map(|_| {
-                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                    let v = ((s >> 33) % 9) as f64 - 4.0;
+                    let r = lcg(&mut s);
+                    let v = ((r >> 33) % 9) as f64 - 4.0;
                     if t % 2 == 0 {
-                        v + ((s >> 20) % 1000) as f64 * 1e-3
+                        v + ((r >> 20) % 1000) as f64 * 1e-3
                     } else {
                         v
                     }
