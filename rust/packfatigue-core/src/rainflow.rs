@@ -739,7 +739,7 @@ unsafe fn push_reversals_fast_avx2<S: CycleSink>(st: &mut Stack, vals: &[f64], s
 ///
 /// Two such pairs never share a point (`r_{i-1} <= r_i` and `r_i < r_{i-1}`
 /// exclude each other), so the pairs are found independently. On white
-/// noise about a third of the ranges go this way, at a small fraction of the
+/// noise about a quarter of the ranges go this way, at a small fraction of the
 /// cost of a push to the stack. Used on the fast (damage) path only: the
 /// cycles come out in another order than the stack's.
 fn prune_pairs(y: &[f64], out: &mut [f64], closed: &mut [f64]) -> (usize, usize) {
