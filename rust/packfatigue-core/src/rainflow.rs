@@ -1123,57 +1123,53 @@ impl Counter {
         // sign of the step changes, found from bit masks.
         while p + BLK <= len {
             let w = &x[p - 1..p + BLK];
-            // Values only, with AVX2: the turning points packed by lanes.
+            let dirbit = (dir < 0.0) as u64;
+            // values only, with AVX2: the scan also writes the turning
+            // points, packed by lanes (their number in `packed`)
             #[cfg(target_arch = "x86_64")]
-            if !IDX && avx2 {
-                let dirbit = (dir < 0.0) as u64;
+            let (signs, good, packed) = if !IDX && avx2 {
                 // SAFETY: AVX2 was detected at run time; w holds BLK + 1
                 // samples; k + BLK + 4 <= p + BLK + 4 <= len + 4 < bv.len()
-                let (signs, good, nrev) = unsafe {
+                let (s, g, n) = unsafe {
                     debug_assert!(k + BLK + 4 <= bv.len());
                     turning_points_avx2(w, dirbit, bv.as_mut_ptr().add(k))
                 };
-                if good {
-                    // w[0] turning is `last`, equal in value
-                    k += nrev;
-                    last = x[p + BLK - 1];
-                    last_i = base + (p + BLK - 1) as u64;
-                    dir = if (signs >> 63) & 1 == 1 { -1.0 } else { 1.0 };
-                } else {
-                    for q in p..p + BLK {
-                        scalar!(q);
-                    }
-                }
-                p += BLK;
-                continue;
-            }
-            #[cfg(target_arch = "x86_64")]
-            let (signs, good) = if avx2 {
+                (s, g, Some(n))
+            } else if avx2 {
                 // SAFETY: AVX2 was detected at run time; w holds BLK + 1 samples
-                unsafe { step_masks_avx2(w) }
+                let (s, g) = unsafe { step_masks_avx2(w) };
+                (s, g, None)
             } else {
-                step_masks(w)
+                let (s, g) = step_masks(w);
+                (s, g, None)
             };
             #[cfg(not(target_arch = "x86_64"))]
-            let (signs, good) = step_masks(w);
+            let (signs, good, packed): (u64, bool, Option<usize>) = {
+                let (s, g) = step_masks(w);
+                (s, g, None)
+            };
             if good {
-                let dirbit = (dir < 0.0) as u64;
-                // bit j: the point p+j-1 is a reversal
-                let mut rev = signs ^ ((signs << 1) | dirbit);
-                if rev & 1 != 0 {
-                    bv[k] = last;
-                    bi[k] = last_i;
-                    k += 1;
-                    rev &= !1;
-                }
-                while rev != 0 {
-                    let q = p + rev.trailing_zeros() as usize - 1;
-                    bv[k] = x[q];
-                    if IDX {
-                        bi[k] = base + q as u64;
+                if let Some(n) = packed {
+                    // (w[0] turning is `last`, equal in value)
+                    k += n;
+                } else {
+                    // bit j: the point p+j-1 is a reversal
+                    let mut rev = signs ^ ((signs << 1) | dirbit);
+                    if rev & 1 != 0 {
+                        bv[k] = last;
+                        bi[k] = last_i;
+                        k += 1;
+                        rev &= !1;
                     }
-                    k += 1;
-                    rev &= rev - 1;
+                    while rev != 0 {
+                        let q = p + rev.trailing_zeros() as usize - 1;
+                        bv[k] = x[q];
+                        if IDX {
+                            bi[k] = base + q as u64;
+                        }
+                        k += 1;
+                        rev &= rev - 1;
+                    }
                 }
                 last = x[p + BLK - 1];
                 last_i = base + (p + BLK - 1) as u64;
