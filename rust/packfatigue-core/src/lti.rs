@@ -36,7 +36,7 @@ use faer::linalg::matmul::matmul;
 use faer::prelude::*;
 use faer::Accum;
 
-use crate::lti_kernel::{BlockPath, ModalPath};
+use crate::lti_kernel::{BlockOutputs, BlockPath, ModalPath, Tiles};
 /// The matrix views of the API, re-exported so that callers need not
 /// depend on faer themselves.
 pub use faer::{Mat, MatMut, MatRef};
@@ -883,6 +883,10 @@ pub struct Integrator {
     parts: Vec<Part>,
     /// Block transitions without kept states: the SIMD block kernel.
     blocks: Option<Box<BlockKernel>>,
+    /// A split system whose groups both step by the block kernel (no kept
+    /// states): the products of the second group's states, then those of
+    /// the first (and the direct term) carried on from them.
+    split_out: Option<Box<[BlockOutputs; 2]>>,
 }
 
 /// The block kernel of a [`Transition::Blocks`] system with its output
@@ -892,8 +896,8 @@ struct BlockKernel {
     path: BlockPath,
     /// Padded slot of each internal row.
     slot: Vec<usize>,
-    /// `C T` with zero columns for the padding, `(p, 2 nbp)`.
-    c_pad: Mat<f64>,
+    /// `y = C xi + D u` on the kernel's padded state.
+    out: BlockOutputs,
 }
 
 impl BlockKernel {
@@ -937,13 +941,18 @@ impl BlockKernel {
                 slot[r] = nbp + j;
             }
         }
-        let mut c_pad = Mat::<f64>::zeros(sys.p, 2 * nbp);
-        for i in 0..sys.p {
-            for (r, &sl) in slot.iter().enumerate() {
-                c_pad[(i, sl)] = sys.c[(i, r)];
-            }
+        let mut row_of = vec![0; 2 * nbp];
+        for (r, &sl) in slot.iter().enumerate() {
+            row_of[sl] = r;
         }
-        Some(Self { path, slot, c_pad })
+        let out = BlockOutputs::new(
+            sys.p,
+            m,
+            vec![slot.clone()],
+            |_, o, sl| sys.c[(o, row_of[sl])],
+            |o, k| sys.d_xi[(o, k)],
+        );
+        Some(Self { path, slot, out })
     }
 }
 
@@ -963,10 +972,27 @@ const SPLIT_MIN_STATES: usize = 16;
 /// Inputs with at least this many state-samples run the groups in parallel.
 const PARALLEL_MIN_WORK: usize = 200_000;
 
-/// The two groups of a block transition: the first and second half of the
-/// 2x2 blocks and of the 1x1 blocks, as internal rows of the whole system.
+/// The number of 2x2 blocks of the first group of a split: half, or a
+/// little less when that makes it a whole number of kernel lanes (eight),
+/// so that neither group steps padding it could do without (40 blocks:
+/// 16 + 24 lanes rather than 24 + 24). The first group, which also writes
+/// the outputs, gets the smaller share.
+fn split_point(n2: usize) -> usize {
+    let half = n2 / 2;
+    let lanes = crate::lti_kernel::BLANES;
+    let down = half / lanes * lanes;
+    if down > 0 && half - down <= lanes / 2 {
+        down
+    } else {
+        half
+    }
+}
+
+/// The two groups of a block transition: the first [`split_point`] 2x2
+/// blocks and the first half of the 1x1 blocks, and the rest, as internal
+/// rows of the whole system.
 fn split_rows(n2: usize, n_real: usize) -> [Vec<usize>; 2] {
-    let (h2, hr) = (n2 / 2, n_real / 2);
+    let (h2, hr) = (split_point(n2), n_real / 2);
     let group = |b: std::ops::Range<usize>, r: std::ops::Range<usize>| -> Vec<usize> {
         b.clone()
             .chain(b.map(|j| n2 + j))
@@ -1087,7 +1113,7 @@ impl Integrator {
         if let Transition::Blocks { n2, real, .. } = &sys.transition {
             if split && n >= SPLIT_MIN_STATES {
                 let groups = split_rows(*n2, real.len());
-                let n2_parts = [*n2 / 2, *n2 - *n2 / 2];
+                let n2_parts = [split_point(*n2), *n2 - split_point(*n2)];
                 for (g, rows) in groups.iter().enumerate() {
                     let sub = sys.part(rows, n2_parts[g], g == 0);
                     let mut pkeep = Vec::new();
@@ -1117,9 +1143,29 @@ impl Integrator {
             None
         };
         let general = parts.is_empty() && sys.modal.is_none() && blocks.is_none();
+        let split_out =
+            (parts.len() == 2 && keep.is_empty() && parts.iter().all(|pt| pt.integ.blocks.is_some())).then(|| {
+                let product = |g: usize, direct: bool| {
+                    let integ = &parts[g].integ;
+                    let k = integ.blocks.as_deref().expect("checked above");
+                    let mut row_of = vec![0; 2 * k.path.nbp];
+                    for (r, &sl) in k.slot.iter().enumerate() {
+                        row_of[sl] = r;
+                    }
+                    BlockOutputs::new(
+                        sys.p,
+                        if direct { sys.m } else { 0 },
+                        vec![k.slot.clone()],
+                        |_, o, sl| integ.sys.c[(o, row_of[sl])],
+                        |o, kk| sys.d_xi[(o, kk)],
+                    )
+                };
+                Box::new([product(0, true), product(1, false)])
+            });
         Ok(Self {
             parts,
             blocks,
+            split_out,
             xi: vec![0.0; n],
             u_prev: vec![0.0; sys.m],
             x0_int,
@@ -1222,7 +1268,9 @@ impl Integrator {
                 }
             }
         }
-        if !self.parts.is_empty() {
+        if self.split_out.is_some() {
+            self.push_split_blocks(u, y);
+        } else if !self.parts.is_empty() {
             self.push_parts(u, y, states);
         } else {
             let mut rows = Vec::with_capacity(self.keep.len());
@@ -1480,66 +1528,148 @@ impl Integrator {
     /// The stepping loop of block transitions: the SIMD block kernel on
     /// `xi`, a chunk of states in a scratch, then the outputs by products.
     fn step_blocks(&mut self, u: MatRef<'_, f64>, mut y: MatMut<'_, f64>) {
-        let Some(kern) = self.blocks.as_deref() else {
+        let Some(nbp) = self.blocks.as_deref().map(|k| k.path.nbp) else {
             unreachable!("step_blocks is only called for the block kernel")
         };
-        let bp = &kern.path;
-        let (n, nbp, m, p) = (self.sys.n, bp.nbp, self.sys.m, self.sys.p);
-        let len = u.ncols();
-        const CHUNK: usize = 256;
+        let (p, len) = (self.sys.p, u.ncols());
+        // a chunk of states stays in the first-level cache for the outputs
+        const CHUNK: usize = 64;
         let mut store = Vec::new();
         let u_rows = input_rows(u, &mut store);
         let mut sbuf = vec![0.0; 2 * nbp * CHUNK.min(len).max(1)];
+        let mut start = 0;
+        while start < len {
+            let kc = CHUNK.min(len - start);
+            let uc: Vec<&[f64]> = u_rows.iter().map(|r| &r[start..start + kc]).collect();
+            let sb = &mut sbuf[..2 * nbp * kc];
+            self.block_states(&uc, kc, sb);
+            if p > 0 {
+                let kern = self.blocks.as_deref().expect("checked above");
+                kern.out
+                    .run(&[sb], &[2 * nbp], &uc, kc, y.rb_mut().subcols_mut(start, kc), None);
+            }
+            start += kc;
+        }
+    }
+
+    /// The states of the block kernel after each of the `len` samples `u`
+    /// (one row per input), sample-major (`2 nbp` per sample, the kernel's
+    /// slots) into `sb`. Step `i` is driven by the input of the sample
+    /// before: the first by the last input of the call before, or it is
+    /// the initial state.
+    fn block_states(&mut self, u: &[&[f64]], len: usize, sb: &mut [f64]) {
+        let Some(kern) = self.blocks.as_deref() else {
+            unreachable!("block_states is only called for the block kernel")
+        };
+        if len == 0 {
+            return;
+        }
+        let bp = &kern.path;
+        let (nbp, m) = (bp.nbp, self.sys.m);
         let mut x = vec![0.0; 2 * nbp];
         if self.started {
             for (r, &sl) in kern.slot.iter().enumerate() {
                 x[sl] = self.xi[r];
             }
+            let prev: Vec<&[f64]> = self.u_prev.chunks_exact(1).collect();
+            bp.run(&prev, 1, &mut x, &mut sb[..2 * nbp]);
         } else {
             // xi_0 = x_0 - Gb u_0
             for (r, &sl) in kern.slot.iter().enumerate() {
                 let mut v = self.x0_int[r];
-                for k in 0..m {
-                    v -= self.sys.gb[(r, k)] * u[(k, 0)];
+                for (k, uk) in u.iter().enumerate() {
+                    v -= self.sys.gb[(r, k)] * uk[0];
                 }
                 x[sl] = v;
             }
+            sb[..2 * nbp].copy_from_slice(&x);
+            self.started = true;
         }
-        let mut start = 0;
-        while start < len {
-            let kc = CHUNK.min(len - start);
-            let uc = u.subcols(start, kc);
-            let sb = &mut sbuf[..2 * nbp * kc];
-            // step i of the chunk is driven by the input of sample
-            // start + i - 1; the first step of a push by the last input of
-            // the one before (or it is the initial state)
-            let lo = usize::from(start == 0);
-            if start == 0 {
-                if self.started {
-                    let prev: Vec<&[f64]> = self.u_prev.chunks_exact(1).collect();
-                    bp.run(&prev, 1, &mut x, &mut sb[..2 * nbp]);
+        let uk: Vec<&[f64]> = u.iter().map(|r| &r[..len - 1]).collect();
+        bp.run(&uk, len - 1, &mut x, &mut sb[2 * nbp..2 * nbp * len]);
+        for (k, uk) in u.iter().enumerate().take(m) {
+            self.u_prev[k] = uk[len - 1];
+        }
+        for (r, &sl) in kern.slot.iter().enumerate() {
+            self.xi[r] = x[sl];
+        }
+    }
+
+    /// `push` of a split integrator whose groups both step by the block
+    /// kernel, in blocks of samples: the second group steps its states of
+    /// block `b` and makes their products, while the first steps its states
+    /// of block `b` and makes the outputs of block `b - 1` from its states
+    /// and the second group's products (in parallel for long inputs; the
+    /// same operations either way). Only the products of eight outputs a
+    /// sample pass from one thread to the other, not the states.
+    fn push_split_blocks(&mut self, u: MatRef<'_, f64>, mut y: MatMut<'_, f64>) {
+        const BLOCK_SAMPLES: usize = 1024;
+        let (len, p) = (u.ncols(), self.sys.p);
+        let parallel = len * self.sys.n >= PARALLEL_MIN_WORK;
+        let mut store = Vec::new();
+        let u_rows = input_rows(u, &mut store);
+        let [out0, out1] = &**self.split_out.as_ref().expect("only called for split block kernels");
+        let (p0, p1) = self.parts.split_at_mut(1);
+        let (i0, i1) = (&mut p0[0].integ, &mut p1[0].integ);
+        let width = |i: &Integrator| 2 * i.blocks.as_deref().map_or(0, |k| k.path.nbp);
+        let (w0, w1) = (width(i0), width(i1));
+        let cap = BLOCK_SAMPLES.min(len);
+        let mut x0 = [vec![0.0; w0 * cap], vec![0.0; w0 * cap]];
+        let mut x1 = vec![0.0; w1 * cap];
+        let mut tiles = [Tiles::new(p, cap), Tiles::new(p, cap)];
+        let nblk = len.div_ceil(BLOCK_SAMPLES);
+        let span = |b: usize| (b * BLOCK_SAMPLES, BLOCK_SAMPLES.min(len - b * BLOCK_SAMPLES));
+        let rows = |s: usize, l: usize| -> Vec<&[f64]> { u_rows.iter().map(|r| &r[s..s + l]).collect() };
+        // the loop runs on a worker of the pool, so that each join hands the
+        // second closure to the other worker directly (a join from outside
+        // the pool is queued and waited for, some 20 us each)
+        let mut blocks = || {
+            for b in 0..=nblk {
+                let (xa, xb) = x0.split_at_mut(1);
+                let (ta, tb) = tiles.split_at_mut(1);
+                let (cur0, prev0, cur_t, prev_t) = if b % 2 == 0 {
+                    (&mut xa[0], &xb[0], &mut ta[0], &tb[0])
                 } else {
-                    sb[..2 * nbp].copy_from_slice(&x);
-                    self.started = true;
+                    (&mut xb[0], &xa[0], &mut tb[0], &ta[0])
+                };
+                let now = (b < nblk).then(|| span(b));
+                let before = (b > 0).then(|| span(b - 1));
+                let y_before = before.map(|(s, l)| y.rb_mut().subcols_mut(s, l));
+                let x1 = &mut x1;
+                let run0 = || {
+                    if let Some((s, l)) = now {
+                        i0.block_states(&rows(s, l), l, &mut cur0[..w0 * l]);
+                    }
+                    if let (Some((s, l)), Some(yb)) = (before, y_before) {
+                        if p > 0 {
+                            out0.run(&[&prev0[..w0 * l]], &[w0], &rows(s, l), l, yb, Some(prev_t));
+                        }
+                    }
+                };
+                let mut run1 = || {
+                    if let Some((s, l)) = now {
+                        let ub = rows(s, l);
+                        i1.block_states(&ub, l, &mut x1[..w1 * l]);
+                        if p > 0 {
+                            out1.run_tiles(&[&x1[..w1 * l]], &[w1], &[], l, cur_t);
+                        }
+                    }
+                };
+                if parallel {
+                    rayon::join(run0, run1);
+                } else {
+                    run0();
+                    run1();
                 }
             }
-            let uk: Vec<&[f64]> = u_rows.iter().map(|r| &r[start + lo - 1..start + kc - 1]).collect();
-            bp.run(&uk, kc - lo, &mut x, &mut sb[lo * 2 * nbp..]);
-            if p > 0 {
-                let sm = MatRef::from_column_major_slice(&sbuf[..2 * nbp * kc], 2 * nbp, kc);
-                let mut yc = y.rb_mut().subcols_mut(start, kc);
-                matmul(yc.rb_mut(), Accum::Replace, kern.c_pad.as_ref(), sm, 1.0, Par::Seq);
-                if m > 0 {
-                    matmul(yc.rb_mut(), Accum::Add, self.sys.d_xi.as_ref(), uc, 1.0, Par::Seq);
-                }
-            }
-            for k in 0..m {
-                self.u_prev[k] = uc[(k, kc - 1)];
-            }
-            start += kc;
+        };
+        if parallel {
+            rayon::scope(|_| blocks());
+        } else {
+            blocks();
         }
-        for r in 0..n {
-            self.xi[r] = x[kern.slot[r]];
+        for part in &mut self.parts {
+            part.integ.samples += len as u64;
         }
     }
 

@@ -410,24 +410,78 @@ pub fn run_both_for_tests(coeffs: &[[f64; 8]], l: &[f64], m: usize, u: &[f64]) -
 // ---------------------------------------------------------------------------
 // the kernel of complex modes
 
+/// Lanes of the block kernel's layout: one AVX-512 vector (the AVX2 copy
+/// takes each group as two vectors of four).
+pub(crate) const BLANES: usize = 8;
+
+/// Which copy of a kernel runs: all give the same bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Simd {
+    /// The baseline build, for any x86-64 or other target.
+    Portable,
+    /// AVX2 + FMA.
+    Avx2,
+    /// AVX-512 (F).
+    Avx512,
+}
+
+impl Simd {
+    /// The fastest copy this CPU runs (detected once).
+    pub fn best() -> Self {
+        static BEST: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
+        *BEST.get_or_init(|| *Self::available().last().expect("the portable copy is always there"))
+    }
+
+    /// Every copy this CPU runs, portable first.
+    pub fn available() -> Vec<Self> {
+        [Self::Portable, Self::Avx2, Self::Avx512]
+            .into_iter()
+            .filter(|s| s.runs_here())
+            .collect()
+    }
+
+    /// Whether this CPU runs this copy.
+    pub fn runs_here(self) -> bool {
+        match self {
+            Self::Portable => true,
+            Self::Avx2 => have_avx2(),
+            Self::Avx512 => have_avx2() && have_avx512(),
+        }
+    }
+}
+
+fn have_avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// The stepping kernel of a block-diagonal transition (the `ComplexModal`
 /// method, and the parts of a split system): `n2` real 2x2 blocks
 /// `[[p11, p12], [p21, p22]]` for conjugate pairs and 1x1 blocks for real
 /// eigenvalues (stored two to a block, with zero coupling), stepped on
 /// `xi_{k+1} = Phi xi_k + H u_k` with the forcing rows `H` of each slot.
-/// Blocks sit in lanes of four (padded with zero blocks); the AVX2 copy
-/// steps one vector of four blocks through a whole chunk, writing the
-/// states sample-major for the output products.
+/// Blocks sit in groups of [`BLANES`] (padded with zero blocks), the
+/// states written sample-major for the output products. The AVX-512 copy
+/// steps up to three groups side by side, sample by sample (their
+/// recursions are independent chains, so the loop is bound by arithmetic
+/// throughput, not by the latency of one update); the AVX2 copy steps one
+/// vector of four blocks through the whole chunk at a time.
 #[derive(Clone, Debug)]
 pub(crate) struct BlockPath {
     /// Padded number of blocks.
     pub nbp: usize,
     /// Number of inputs.
     pub m: usize,
-    /// `co[(g * 4 + c) * LANES + lane]`, `c` in `p11, p12, p21, p22`.
+    /// `co[(g * 4 + c) * BLANES + lane]`, `c` in `p11, p12, p21, p22`.
     co: Vec<f64>,
     /// Forcing rows of the first and second slot of each block:
-    /// `ha[(g * m + k) * LANES + lane]`.
+    /// `ha[(g * m + k) * BLANES + lane]`.
     ha: Vec<f64>,
     hb: Vec<f64>,
 }
@@ -442,18 +496,18 @@ impl BlockPath {
         hb: impl Fn(usize, usize) -> f64,
     ) -> Self {
         let nb = blocks.len();
-        let nbp = nb.div_ceil(LANES) * LANES;
+        let nbp = nb.div_ceil(BLANES) * BLANES;
         let mut co = vec![0.0; nbp * 4];
         let mut hav = vec![0.0; nbp * m];
         let mut hbv = vec![0.0; nbp * m];
         for (j, bj) in blocks.iter().enumerate() {
-            let (g, lane) = (j / LANES, j % LANES);
+            let (g, lane) = (j / BLANES, j % BLANES);
             for (c, &v) in bj.iter().enumerate() {
-                co[(g * 4 + c) * LANES + lane] = v;
+                co[(g * 4 + c) * BLANES + lane] = v;
             }
             for k in 0..m {
-                hav[(g * m + k) * LANES + lane] = ha(j, k);
-                hbv[(g * m + k) * LANES + lane] = hb(j, k);
+                hav[(g * m + k) * BLANES + lane] = ha(j, k);
+                hbv[(g * m + k) * BLANES + lane] = hb(j, k);
             }
         }
         Self {
@@ -466,11 +520,11 @@ impl BlockPath {
     }
 
     fn coeff(&self, j: usize, c: usize) -> f64 {
-        self.co[((j / LANES) * 4 + c) * LANES + j % LANES]
+        self.co[((j / BLANES) * 4 + c) * BLANES + j % BLANES]
     }
 
     fn forcing(&self, h: &[f64], j: usize, k: usize) -> f64 {
-        h[((j / LANES) * self.m + k) * LANES + j % LANES]
+        h[((j / BLANES) * self.m + k) * BLANES + j % BLANES]
     }
 
     /// Step `len` samples: `u[k][i]` is input `k` at the sample *before*
@@ -479,24 +533,33 @@ impl BlockPath {
     /// left at the last. The state after step `i` goes to
     /// `out[i * 2 nbp..(i + 1) * 2 nbp]` (sample-major, same slot order).
     pub fn run(&self, u: &[&[f64]], len: usize, x: &mut [f64], out: &mut [f64]) {
+        self.run_with(Simd::best(), u, len, x, out);
+    }
+
+    /// [`BlockPath::run`] on a given copy (one of [`Simd::available`]).
+    pub fn run_with(&self, simd: Simd, u: &[&[f64]], len: usize, x: &mut [f64], out: &mut [f64]) {
         let nbp = self.nbp;
         assert!(u.len() == self.m && u.iter().all(|r| r.len() >= len), "input too short");
         assert!(x.len() == 2 * nbp, "state of the wrong size");
         assert!(out.len() >= 2 * nbp * len, "output too short");
-        #[cfg(target_arch = "x86_64")]
-        {
-            if have_avx2() {
-                // SAFETY: AVX2 and FMA are available (checked just above);
-                // the sizes are asserted above.
-                unsafe { block_avx2(self, u, len, x, out) };
-                return;
-            }
+        assert!(simd.runs_here(), "{simd:?} is not available on this CPU");
+        match simd {
+            Simd::Portable => block_generic(self, u, len, x, out),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: AVX2 and FMA are available (asserted above); the
+            // sizes are asserted above.
+            Simd::Avx2 => unsafe { block_avx2(self, u, len, x, out) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: AVX-512 F is available (asserted above); the sizes
+            // are asserted above.
+            Simd::Avx512 => unsafe { block_avx512(self, u, len, x, out) },
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => unreachable!("only the portable copy exists on this target"),
         }
-        block_generic(self, u, len, x, out);
     }
 }
 
-/// One step of one block, the order both copies use:
+/// One step of one block, the order every copy uses:
 /// `a' = p11 a + (p12 b + fa)`, `b' = p21 a + (p22 b + fb)`, fused, then
 /// [`flush`]ed.
 #[inline(always)]
@@ -544,19 +607,22 @@ unsafe fn block_avx2(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], ou
     let up: Vec<*const f64> = u.iter().map(|r| r.as_ptr()).collect();
     let up = up.as_ptr();
     let op = out.as_mut_ptr();
-    // one vector of four blocks at a time through the chunk, four samples
-    // per round: the forcing of the four (independent chains of fused
-    // multiply-adds) first, then the four steps of the recursion
-    for g in 0..nbp / LANES {
-        let o = g * LANES;
-        let cg = bp.co.as_ptr().add(g * 4 * LANES);
+    // one vector of four blocks (half a group) at a time through the
+    // chunk, four samples per round: the forcing of the four (independent
+    // chains of fused multiply-adds) first, then the four steps
+    for q in 0..nbp / LANES {
+        let o = q * LANES;
+        // the half `q % 2` of group `q / 2`
+        let (g, half) = (q / 2, (q % 2) * LANES);
+        let cg = bp.co.as_ptr().add(g * 4 * BLANES + half);
         let (p11, p12, p21, p22) = (
             _mm256_loadu_pd(cg),
-            _mm256_loadu_pd(cg.add(LANES)),
-            _mm256_loadu_pd(cg.add(2 * LANES)),
-            _mm256_loadu_pd(cg.add(3 * LANES)),
+            _mm256_loadu_pd(cg.add(BLANES)),
+            _mm256_loadu_pd(cg.add(2 * BLANES)),
+            _mm256_loadu_pd(cg.add(3 * BLANES)),
         );
-        let (ha, hb) = (bp.ha.as_ptr().add(g * m * LANES), bp.hb.as_ptr().add(g * m * LANES));
+        let ha = bp.ha.as_ptr().add(g * m * BLANES + half);
+        let hb = bp.hb.as_ptr().add(g * m * BLANES + half);
         let mut a = _mm256_loadu_pd(x.as_ptr().add(o));
         let mut b = _mm256_loadu_pd(x.as_ptr().add(nbp + o));
         let forcing = |i: usize| -> (__m256d, __m256d) {
@@ -568,8 +634,8 @@ unsafe fn block_avx2(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], ou
             let mut fb = _mm256_mul_pd(_mm256_loadu_pd(hb), u0);
             for k in 1..m {
                 let uk = _mm256_set1_pd(*(*up.add(k)).add(i));
-                fa = _mm256_fmadd_pd(_mm256_loadu_pd(ha.add(k * LANES)), uk, fa);
-                fb = _mm256_fmadd_pd(_mm256_loadu_pd(hb.add(k * LANES)), uk, fb);
+                fa = _mm256_fmadd_pd(_mm256_loadu_pd(ha.add(k * BLANES)), uk, fa);
+                fb = _mm256_fmadd_pd(_mm256_loadu_pd(hb.add(k * BLANES)), uk, fb);
             }
             (fa, fb)
         };
@@ -591,7 +657,7 @@ unsafe fn block_avx2(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], ou
                 }
                 for k in 1..m {
                     let rk = *up.add(k);
-                    let (hka, hkb) = (_mm256_loadu_pd(ha.add(k * LANES)), _mm256_loadu_pd(hb.add(k * LANES)));
+                    let (hka, hkb) = (_mm256_loadu_pd(ha.add(k * BLANES)), _mm256_loadu_pd(hb.add(k * BLANES)));
                     for s in 0..4 {
                         let uk = _mm256_set1_pd(*rk.add(i + s));
                         fa[s] = _mm256_fmadd_pd(hka, uk, fa[s]);
@@ -621,6 +687,589 @@ unsafe fn block_avx2(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], ou
     }
 }
 
+/// [`flush`] on eight lanes: the same results, bit for bit.
+///
+/// # Safety
+/// AVX-512 F must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn flush8(x: std::arch::x86_64::__m512d) -> std::arch::x86_64::__m512d {
+    use std::arch::x86_64::*;
+    // not (|x| < TINY), unordered: true for NaN, which is kept
+    let keep = _mm512_cmp_pd_mask::<_CMP_NLT_UQ>(_mm512_abs_pd(x), _mm512_set1_pd(TINY));
+    _mm512_maskz_mov_pd(keep, x)
+}
+
+/// Groups stepped side by side by the AVX-512 copy (their coefficients,
+/// states and forcing stay in the 32 registers).
+const TILE: usize = 3;
+
+/// # Safety
+/// AVX-512 F must be available; `x` holds `2 nbp` values, `u` at least
+/// `len m`, `out` at least `2 nbp len`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn block_avx512(bp: &BlockPath, u: &[&[f64]], len: usize, x: &mut [f64], out: &mut [f64]) {
+    let up: Vec<*const f64> = u.iter().map(|r| r.as_ptr()).collect();
+    let ng = bp.nbp / BLANES;
+    let mut g0 = 0;
+    while g0 < ng {
+        let t = (ng - g0).min(TILE);
+        match t {
+            1 => tile512::<1>(bp, &up, len, x, out, g0),
+            2 => tile512::<2>(bp, &up, len, x, out, g0),
+            _ => tile512::<TILE>(bp, &up, len, x, out, g0),
+        }
+        g0 += t;
+    }
+}
+
+/// `T` groups from `g0` through the chunk, one sample at a time: the
+/// forcing of each group (in the order of [`block_generic`]), then its
+/// step.
+///
+/// # Safety
+/// As [`block_avx512`]; `g0 + T <= nbp / BLANES`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn tile512<const T: usize>(
+    bp: &BlockPath,
+    up: &[*const f64],
+    len: usize,
+    x: &mut [f64],
+    out: &mut [f64],
+    g0: usize,
+) {
+    use std::arch::x86_64::*;
+    let (nbp, m) = (bp.nbp, bp.m);
+    let op = out.as_mut_ptr();
+    let z = _mm512_setzero_pd();
+    let mut p = [[z; 4]; T];
+    let (mut a, mut b) = ([z; T], [z; T]);
+    for t in 0..T {
+        let g = g0 + t;
+        for (c, pc) in p[t].iter_mut().enumerate() {
+            *pc = _mm512_loadu_pd(bp.co.as_ptr().add((g * 4 + c) * BLANES));
+        }
+        a[t] = _mm512_loadu_pd(x.as_ptr().add(g * BLANES));
+        b[t] = _mm512_loadu_pd(x.as_ptr().add(nbp + g * BLANES));
+    }
+    // group g0 + t, input k: h[(t * m + k) * BLANES]
+    let ha = bp.ha.as_ptr().add(g0 * m * BLANES);
+    let hb = bp.hb.as_ptr().add(g0 * m * BLANES);
+    for i in 0..len {
+        let (mut fa, mut fb) = ([z; T], [z; T]);
+        if m > 0 {
+            let u0 = _mm512_set1_pd(*up[0].add(i));
+            for t in 0..T {
+                fa[t] = _mm512_mul_pd(_mm512_loadu_pd(ha.add(t * m * BLANES)), u0);
+                fb[t] = _mm512_mul_pd(_mm512_loadu_pd(hb.add(t * m * BLANES)), u0);
+            }
+            for (k, &uk) in up.iter().enumerate().skip(1) {
+                let uk = _mm512_set1_pd(*uk.add(i));
+                for t in 0..T {
+                    let o = (t * m + k) * BLANES;
+                    fa[t] = _mm512_fmadd_pd(_mm512_loadu_pd(ha.add(o)), uk, fa[t]);
+                    fb[t] = _mm512_fmadd_pd(_mm512_loadu_pd(hb.add(o)), uk, fb[t]);
+                }
+            }
+        }
+        let row = op.add(i * 2 * nbp);
+        for t in 0..T {
+            let [p11, p12, p21, p22] = p[t];
+            let na = flush8(_mm512_fmadd_pd(p11, a[t], _mm512_fmadd_pd(p12, b[t], fa[t])));
+            let nb = flush8(_mm512_fmadd_pd(p21, a[t], _mm512_fmadd_pd(p22, b[t], fb[t])));
+            a[t] = na;
+            b[t] = nb;
+            _mm512_storeu_pd(row.add((g0 + t) * BLANES), na);
+            _mm512_storeu_pd(row.add(nbp + (g0 + t) * BLANES), nb);
+        }
+    }
+    for t in 0..T {
+        let g = g0 + t;
+        _mm512_storeu_pd(x.as_mut_ptr().add(g * BLANES), a[t]);
+        _mm512_storeu_pd(x.as_mut_ptr().add(nbp + g * BLANES), b[t]);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// the outputs of the kernel of complex modes
+
+/// The output products of [`BlockPath`] chunks, `y = C xi + D u`, on the
+/// sample-major states the kernel writes, from one or more state buffers
+/// (the groups of a split system): the outputs in tiles of eight (one
+/// vector), the live slots of each source one after the other. For each
+/// output and sample, every copy does the same fused multiply-adds from
+/// zero in the same order: the slots of the first source in ascending
+/// order, then those of the next, then the inputs.
+#[derive(Clone, Debug)]
+pub(crate) struct BlockOutputs {
+    /// Number of outputs.
+    p: usize,
+    /// Number of direct inputs (0 when `D` is zero).
+    md: usize,
+    /// Slots with a state, ascending, of each source.
+    slots: Vec<Vec<usize>>,
+    /// `cw[(t * ns + j) * BLANES + o] = C[t * BLANES + o, j-th live slot]`
+    /// (`ns` the live slots of all sources).
+    cw: Vec<f64>,
+    /// `dw[(t * md + k) * BLANES + o] = D[t * BLANES + o, k]`.
+    dw: Vec<f64>,
+}
+
+/// Where the outputs go: output `o` of sample `i` at `ptr + o * row + i *
+/// col` (rows of a matrix), or, tiled, at `ptr + ((o / 8) * len + i) * 8 +
+/// o % 8` (eight outputs of a sample side by side: a partial sum handed on
+/// to another product).
+#[derive(Clone, Copy)]
+pub(crate) struct OutRows {
+    ptr: *mut f64,
+    row: isize,
+    col: isize,
+    /// `Some(len)` for the tiled layout.
+    tiled: Option<usize>,
+}
+
+impl OutRows {
+    /// The rows of `y` (`p x len`).
+    pub fn of(y: &mut faer::MatMut<'_, f64>) -> Self {
+        Self {
+            ptr: y.as_ptr_mut(),
+            row: y.row_stride(),
+            col: y.col_stride(),
+            tiled: None,
+        }
+    }
+
+    /// Output `o` of the samples `i..i + v.len()` (rows of a matrix).
+    ///
+    /// # Safety
+    /// Those are inside the matrix this was made from.
+    #[inline(always)]
+    unsafe fn put(self, o: usize, i: usize, v: &[f64]) {
+        if self.col == 1 {
+            std::ptr::copy_nonoverlapping(v.as_ptr(), self.at(o, i), v.len());
+        } else {
+            for (si, &w) in v.iter().enumerate() {
+                *self.at(o, i + si) = w;
+            }
+        }
+    }
+
+    /// # Safety
+    /// `(o, i)` is inside the matrix or tiles this was made from.
+    #[inline(always)]
+    unsafe fn at(self, o: usize, i: usize) -> *mut f64 {
+        match self.tiled {
+            None => self.ptr.offset(o as isize * self.row + i as isize * self.col),
+            Some(len) => self.ptr.add(((o / BLANES) * len + i) * BLANES + o % BLANES),
+        }
+    }
+}
+
+/// Tiles of partial sums for [`BlockOutputs`]: `p` outputs of `len`
+/// samples in the tiled layout of [`OutRows`].
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Tiles {
+    pub data: Vec<f64>,
+    pub len: usize,
+}
+
+impl Tiles {
+    /// Room for `p` outputs of `len` samples.
+    pub fn new(p: usize, len: usize) -> Self {
+        Self {
+            data: vec![0.0; p.div_ceil(BLANES) * BLANES * len],
+            len,
+        }
+    }
+}
+
+impl BlockOutputs {
+    /// `c(src, o, s)` the output matrix on slot `s` of source `src`, for the
+    /// live slots `slots[src]`; `d(o, k)` the direct term (`m` inputs;
+    /// skipped when all zero).
+    pub fn new(
+        p: usize,
+        m: usize,
+        slots: Vec<Vec<usize>>,
+        c: impl Fn(usize, usize, usize) -> f64,
+        d: impl Fn(usize, usize) -> f64,
+    ) -> Self {
+        let mut slots = slots;
+        for s in &mut slots {
+            s.sort_unstable();
+        }
+        let (ns, nt) = (slots.iter().map(Vec::len).sum::<usize>(), p.div_ceil(BLANES));
+        let md = if (0..p).any(|o| (0..m).any(|k| d(o, k) != 0.0)) {
+            m
+        } else {
+            0
+        };
+        let mut cw = vec![0.0; nt * ns * BLANES];
+        let mut dw = vec![0.0; nt * md * BLANES];
+        for o in 0..p {
+            let (t, lane) = (o / BLANES, o % BLANES);
+            let live = slots
+                .iter()
+                .enumerate()
+                .flat_map(|(src, v)| v.iter().map(move |&sl| (src, sl)));
+            for (j, (src, sl)) in live.enumerate() {
+                cw[(t * ns + j) * BLANES + lane] = c(src, o, sl);
+            }
+            for k in 0..md {
+                dw[(t * md + k) * BLANES + lane] = d(o, k);
+            }
+        }
+        Self { p, md, slots, cw, dw }
+    }
+
+    /// The outputs of `len` samples into `y` (`p x len`, any strides):
+    /// `xs[src]` the states of each source (sample `i` at
+    /// `xs[src][i * strides[src]..]`), `u[k][i]` input `k` at sample `i`
+    /// (unused when `D` is zero); the sums start from `init` (partial sums
+    /// from [`BlockOutputs::run_tiles`] of another product) or from zero.
+    pub fn run(
+        &self,
+        xs: &[&[f64]],
+        strides: &[usize],
+        u: &[&[f64]],
+        len: usize,
+        mut y: faer::MatMut<'_, f64>,
+        init: Option<&Tiles>,
+    ) {
+        assert!(y.nrows() == self.p && y.ncols() == len, "output of the wrong shape");
+        let out = OutRows::of(&mut y);
+        // SAFETY: `out` is the whole of `y`, whose shape is asserted
+        unsafe { self.run_into(Simd::best(), xs, strides, u, len, out, init) };
+    }
+
+    /// The sums of `len` samples as tiles (for another product to start
+    /// from), into `dst` (resized).
+    pub fn run_tiles(&self, xs: &[&[f64]], strides: &[usize], u: &[&[f64]], len: usize, dst: &mut Tiles) {
+        self.run_tiles_with(Simd::best(), xs, strides, u, len, dst);
+    }
+
+    /// [`BlockOutputs::run_tiles`] on a given copy.
+    pub fn run_tiles_with(
+        &self,
+        simd: Simd,
+        xs: &[&[f64]],
+        strides: &[usize],
+        u: &[&[f64]],
+        len: usize,
+        dst: &mut Tiles,
+    ) {
+        let need = self.p.div_ceil(BLANES) * BLANES * len;
+        if dst.data.len() < need {
+            dst.data.resize(need, 0.0);
+        }
+        dst.len = len;
+        let out = OutRows {
+            ptr: dst.data.as_mut_ptr(),
+            row: 0,
+            col: 0,
+            tiled: Some(len),
+        };
+        // SAFETY: the tiles hold `p` (rounded up) outputs of `len` samples
+        unsafe { self.run_into(simd, xs, strides, u, len, out, None) };
+    }
+
+    /// [`BlockOutputs::run`] on a given copy (one of [`Simd::available`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn run_with(
+        &self,
+        simd: Simd,
+        xs: &[&[f64]],
+        strides: &[usize],
+        u: &[&[f64]],
+        len: usize,
+        mut y: faer::MatMut<'_, f64>,
+        init: Option<&Tiles>,
+    ) {
+        assert!(y.nrows() == self.p && y.ncols() == len, "output of the wrong shape");
+        let out = OutRows::of(&mut y);
+        // SAFETY: `out` is the whole of `y`, whose shape is asserted
+        unsafe { self.run_into(simd, xs, strides, u, len, out, init) };
+    }
+
+    /// # Safety
+    /// `out` is valid for writes at `(o, i)`, `o < p`, `i < len`.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn run_into(
+        &self,
+        simd: Simd,
+        xs: &[&[f64]],
+        strides: &[usize],
+        u: &[&[f64]],
+        len: usize,
+        out: OutRows,
+        init: Option<&Tiles>,
+    ) {
+        assert!(
+            xs.len() == self.slots.len() && strides.len() == self.slots.len(),
+            "one buffer per source"
+        );
+        for ((x, &st), sl) in xs.iter().zip(strides).zip(&self.slots) {
+            assert!(sl.last().is_none_or(|&s| s < st), "slot beyond the stride");
+            assert!(
+                len == 0 || x.len() >= (len - 1) * st + sl.last().map_or(0, |&s| s + 1),
+                "states too short"
+            );
+        }
+        assert!(
+            u.len() >= self.md && u.iter().take(self.md).all(|r| r.len() >= len),
+            "input too short"
+        );
+        if let Some(t) = init {
+            assert!(
+                t.len == len && t.data.len() >= self.p.div_ceil(BLANES) * BLANES * len,
+                "partial sums"
+            );
+        }
+        assert!(simd.runs_here(), "{simd:?} is not available on this CPU");
+        let init = init.map(|t| t.data.as_ptr());
+        // every copy writes (o, i) for o < p, i < len only and reads the
+        // states, inputs and partial sums inside the sizes asserted above;
+        // the SIMD copies run on CPUs that have them
+        let k = Kernel {
+            bo: self,
+            xs,
+            strides,
+            u,
+            len,
+            init,
+            out,
+        };
+        match simd {
+            Simd::Portable => outputs_generic(&k, 0),
+            #[cfg(target_arch = "x86_64")]
+            Simd::Avx2 => outputs_fma(&k),
+            #[cfg(target_arch = "x86_64")]
+            Simd::Avx512 => outputs_avx512(&k),
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => unreachable!("only the portable copy exists on this target"),
+        }
+    }
+}
+
+/// The arguments of the output kernels.
+struct Kernel<'a> {
+    bo: &'a BlockOutputs,
+    xs: &'a [&'a [f64]],
+    strides: &'a [usize],
+    u: &'a [&'a [f64]],
+    len: usize,
+    /// Partial sums to start from, tiled (`len` samples).
+    init: Option<*const f64>,
+    out: OutRows,
+}
+
+/// The portable copy on the samples `i0..len`.
+///
+/// # Safety
+/// As [`BlockOutputs::run_into`] asserts.
+#[inline(always)]
+unsafe fn outputs_generic(k: &Kernel<'_>, i0: usize) {
+    let bo = k.bo;
+    let ns: usize = bo.slots.iter().map(Vec::len).sum();
+    for o in 0..bo.p {
+        let (t, lane) = (o / BLANES, o % BLANES);
+        let cw = &bo.cw[t * ns * BLANES..(t + 1) * ns * BLANES];
+        for i in i0..k.len {
+            let mut acc = match k.init {
+                Some(ip) => *ip.add((t * k.len + i) * BLANES + lane),
+                None => 0.0f64,
+            };
+            let mut j = 0;
+            for ((x, &st), sl) in k.xs.iter().zip(k.strides).zip(&bo.slots) {
+                let xi = &x[i * st..];
+                for &s in sl {
+                    acc = cw[j * BLANES + lane].mul_add(xi[s], acc);
+                    j += 1;
+                }
+            }
+            for (kk, uk) in k.u.iter().enumerate().take(bo.md) {
+                acc = bo.dw[(t * bo.md + kk) * BLANES + lane].mul_add(uk[i], acc);
+            }
+            *k.out.at(o, i) = acc;
+        }
+    }
+}
+
+/// Four samples by four outputs at a time (each tile of eight outputs in
+/// two halves), as [`outputs_avx512`] with vectors of four.
+///
+/// # Safety
+/// AVX2 and FMA must be available; as [`BlockOutputs::run_into`] asserts.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn outputs_fma(k: &Kernel<'_>) {
+    use std::arch::x86_64::*;
+    let bo = k.bo;
+    let (len, y) = (k.len, k.out);
+    let ns: usize = bo.slots.iter().map(Vec::len).sum();
+    let md = bo.md;
+    let full = len / LANES * LANES;
+    for t in 0..bo.p.div_ceil(BLANES) {
+        for half in 0..2 {
+            let o0 = t * BLANES + half * LANES;
+            if o0 >= bo.p {
+                break;
+            }
+            let rows = (bo.p - o0).min(LANES);
+            let dw = bo.dw.as_ptr().add(t * md * BLANES + half * LANES);
+            let mut i = 0;
+            while i < full {
+                let mut acc = [_mm256_setzero_pd(); LANES];
+                if let Some(ip) = k.init {
+                    for (si, a) in acc.iter_mut().enumerate() {
+                        *a = _mm256_loadu_pd(ip.add((t * len + i + si) * BLANES + half * LANES));
+                    }
+                }
+                let mut cw = bo.cw.as_ptr().add(t * ns * BLANES + half * LANES);
+                for ((x, &st), sl) in k.xs.iter().zip(k.strides).zip(&bo.slots) {
+                    let xs = x.as_ptr().add(i * st);
+                    for &s in sl {
+                        let c = _mm256_loadu_pd(cw);
+                        cw = cw.add(BLANES);
+                        for (si, a) in acc.iter_mut().enumerate() {
+                            *a = _mm256_fmadd_pd(c, _mm256_broadcast_sd(&*xs.add(si * st + s)), *a);
+                        }
+                    }
+                }
+                for (kk, uk) in k.u.iter().enumerate().take(md) {
+                    let d = _mm256_loadu_pd(dw.add(kk * BLANES));
+                    let ur = uk.as_ptr().add(i);
+                    for (si, a) in acc.iter_mut().enumerate() {
+                        *a = _mm256_fmadd_pd(d, _mm256_broadcast_sd(&*ur.add(si)), *a);
+                    }
+                }
+                if y.tiled.is_some() {
+                    for (si, a) in acc.iter().enumerate() {
+                        _mm256_storeu_pd(y.at(o0, i + si), *a);
+                    }
+                } else {
+                    // 4 x 4 transpose: r[o] holds output o0 + o of the four samples
+                    let t0 = _mm256_unpacklo_pd(acc[0], acc[1]);
+                    let t1 = _mm256_unpackhi_pd(acc[0], acc[1]);
+                    let t2 = _mm256_unpacklo_pd(acc[2], acc[3]);
+                    let t3 = _mm256_unpackhi_pd(acc[2], acc[3]);
+                    let r = [
+                        _mm256_permute2f128_pd(t0, t2, 0x20),
+                        _mm256_permute2f128_pd(t1, t3, 0x20),
+                        _mm256_permute2f128_pd(t0, t2, 0x31),
+                        _mm256_permute2f128_pd(t1, t3, 0x31),
+                    ];
+                    for (o, v) in r.iter().enumerate().take(rows) {
+                        let mut tmp = [0.0; LANES];
+                        _mm256_storeu_pd(tmp.as_mut_ptr(), *v);
+                        y.put(o0 + o, i, &tmp);
+                    }
+                }
+                i += LANES;
+            }
+        }
+    }
+    outputs_generic(k, full);
+}
+
+/// Eight samples by eight outputs at a time: each accumulator holds one
+/// sample's eight outputs (the slot values broadcast), transposed to the
+/// output rows at the end (or stored as they are, tiled).
+///
+/// # Safety
+/// AVX-512 F must be available; as [`BlockOutputs::run_into`] asserts.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn outputs_avx512(k: &Kernel<'_>) {
+    use std::arch::x86_64::*;
+    let bo = k.bo;
+    let (len, y) = (k.len, k.out);
+    let ns: usize = bo.slots.iter().map(Vec::len).sum();
+    let md = bo.md;
+    let full = len / BLANES * BLANES;
+    for t in 0..bo.p.div_ceil(BLANES) {
+        let rows = (bo.p - t * BLANES).min(BLANES);
+        let dw = bo.dw.as_ptr().add(t * md * BLANES);
+        let mut i = 0;
+        while i < full {
+            let mut acc = [_mm512_setzero_pd(); BLANES];
+            if let Some(ip) = k.init {
+                for (si, a) in acc.iter_mut().enumerate() {
+                    *a = _mm512_loadu_pd(ip.add((t * len + i + si) * BLANES));
+                }
+            }
+            let mut cw = bo.cw.as_ptr().add(t * ns * BLANES);
+            for ((x, &st), sl) in k.xs.iter().zip(k.strides).zip(&bo.slots) {
+                let xs = x.as_ptr().add(i * st);
+                for &s in sl {
+                    let c = _mm512_loadu_pd(cw);
+                    cw = cw.add(BLANES);
+                    for (si, a) in acc.iter_mut().enumerate() {
+                        *a = _mm512_fmadd_pd(c, _mm512_set1_pd(*xs.add(si * st + s)), *a);
+                    }
+                }
+            }
+            for (kk, uk) in k.u.iter().enumerate().take(md) {
+                let d = _mm512_loadu_pd(dw.add(kk * BLANES));
+                let ur = uk.as_ptr().add(i);
+                for (si, a) in acc.iter_mut().enumerate() {
+                    *a = _mm512_fmadd_pd(d, _mm512_set1_pd(*ur.add(si)), *a);
+                }
+            }
+            if y.tiled.is_some() {
+                for (si, a) in acc.iter().enumerate() {
+                    _mm512_storeu_pd(y.at(t * BLANES, i + si), *a);
+                }
+            } else {
+                let r = transpose8(acc);
+                for (o, v) in r.iter().enumerate().take(rows) {
+                    let mut tmp = [0.0; BLANES];
+                    _mm512_storeu_pd(tmp.as_mut_ptr(), *v);
+                    y.put(t * BLANES + o, i, &tmp);
+                }
+            }
+            i += BLANES;
+        }
+    }
+    outputs_generic(k, full);
+}
+
+/// The transpose of eight vectors of eight.
+///
+/// # Safety
+/// AVX-512 F must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn transpose8(r: [std::arch::x86_64::__m512d; 8]) -> [std::arch::x86_64::__m512d; 8] {
+    use std::arch::x86_64::*;
+    // pairs: t[2q] = (r[2q][0] r[2q+1][0] | r[2q][2] r[2q+1][2] | ...),
+    // t[2q+1] the same with the odd elements
+    let mut t = [_mm512_setzero_pd(); 8];
+    for q in 0..4 {
+        t[2 * q] = _mm512_unpacklo_pd(r[2 * q], r[2 * q + 1]);
+        t[2 * q + 1] = _mm512_unpackhi_pd(r[2 * q], r[2 * q + 1]);
+    }
+    // then the 128-bit lanes: 0x88 takes lanes (0, 2), 0xdd lanes (1, 3)
+    let mut out = [_mm512_setzero_pd(); 8];
+    for e in 0..2 {
+        let (t0, t2, t4, t6) = (t[e], t[2 + e], t[4 + e], t[6 + e]);
+        let u0 = _mm512_shuffle_f64x2::<0x88>(t0, t2);
+        let u1 = _mm512_shuffle_f64x2::<0xdd>(t0, t2);
+        let u2 = _mm512_shuffle_f64x2::<0x88>(t4, t6);
+        let u3 = _mm512_shuffle_f64x2::<0xdd>(t4, t6);
+        out[e] = _mm512_shuffle_f64x2::<0x88>(u0, u2);
+        out[4 + e] = _mm512_shuffle_f64x2::<0xdd>(u0, u2);
+        out[2 + e] = _mm512_shuffle_f64x2::<0x88>(u1, u3);
+        out[6 + e] = _mm512_shuffle_f64x2::<0xdd>(u1, u3);
+    }
+    out
+}
+
 /// Four samples of one vector of four lanes into four rows at sample `i`.
 ///
 /// # Safety
@@ -640,24 +1289,18 @@ unsafe fn store_t4(rows: &[*mut f64], o: usize, i: usize, s: [std::arch::x86_64:
     _mm256_storeu_pd(rows[o + 3].add(i), _mm256_permute2f128_pd(t1, t3, 0x31));
 }
 
-/// The portable and the AVX2 copy of the block kernel on the same blocks,
-/// for the tests: the states after each step (sample-major, first slots
-/// then second slots) of each.
+/// Every available copy of the block kernel (portable first) on the same
+/// blocks, for the tests: the states after each step (sample-major, first
+/// slots then second slots) of each.
 #[doc(hidden)]
-pub fn run_blocks_both_for_tests(
-    blocks: &[[f64; 4]],
-    ha: &[f64],
-    hb: &[f64],
-    m: usize,
-    u: &[f64],
-) -> (Vec<f64>, Vec<f64>) {
+pub fn run_blocks_all_for_tests(blocks: &[[f64; 4]], ha: &[f64], hb: &[f64], m: usize, u: &[f64]) -> Vec<Vec<f64>> {
     let bp = BlockPath::new(blocks, m, |j, k| ha[j * m + k], |j, k| hb[j * m + k]);
     let nb = blocks.len();
     let len = u.len().checked_div(m).unwrap_or(0);
     let ur: Vec<Vec<f64>> = (0..m).map(|k| (0..len).map(|i| u[i * m + k]).collect()).collect();
     let u: Vec<&[f64]> = ur.iter().map(|r| r.as_slice()).collect();
     let u = u.as_slice();
-    let run = |avx: bool| -> Vec<f64> {
+    let run = |simd: Simd| -> Vec<f64> {
         if len == 0 {
             return Vec::new();
         }
@@ -666,12 +1309,9 @@ pub fn run_blocks_both_for_tests(
             *v = 0.01 * (j as f64 + 1.0);
         }
         let mut buf = vec![0.0; 2 * bp.nbp * len];
-        if avx {
-            bp.run(u, len, &mut x, &mut buf);
-        } else {
-            block_generic(&bp, u, len, &mut x, &mut buf);
-        }
-        // first slots then second slots of the real blocks, sample-major
+        bp.run_with(simd, u, len, &mut x, &mut buf);
+        // first slots then second slots of the real blocks, sample-major,
+        // then the final state
         let mut out = Vec::with_capacity(2 * nb * len);
         for i in 0..len {
             let si = &buf[i * 2 * bp.nbp..(i + 1) * 2 * bp.nbp];
@@ -680,5 +1320,63 @@ pub fn run_blocks_both_for_tests(
         }
         out
     };
-    (run(false), run(true))
+    Simd::available().into_iter().map(run).collect()
+}
+
+/// Every available copy of the block output products (portable first) on
+/// the states `x` (`len` samples, `stride` apart, `slots` live), `c`
+/// (`p x stride`, row-major), `d` (`p x m`) and `u` (`m x len`): the
+/// outputs (`p x len`, row-major) of each. `split = None`: one buffer into
+/// row-major rows; `Some((sp, false))`: the slots from `sp` on as a second
+/// buffer (its own stride), into column-major rows; `Some((sp, true))`: the
+/// partial sums of the slots from `sp` on as tiles, then the product of
+/// the others (and `D`) started from them.
+#[doc(hidden)]
+#[allow(clippy::too_many_arguments)]
+pub fn block_outputs_all_for_tests(
+    x: &[f64],
+    stride: usize,
+    slots: &[usize],
+    p: usize,
+    m: usize,
+    c: &[f64],
+    d: &[f64],
+    u: &[f64],
+    split: Option<(usize, bool)>,
+) -> Vec<Vec<f64>> {
+    let len = x.len() / stride;
+    let u: Vec<&[f64]> = u.chunks_exact(len.max(1)).take(m).collect();
+    let dm = |o: usize, k: usize| d[o * m + k];
+    let run = |simd: Simd| -> Vec<f64> {
+        let mut y = vec![f64::NAN; p * len];
+        let Some((sp, tiled)) = split else {
+            let bo = BlockOutputs::new(p, m, vec![slots.to_vec()], |_, o, s| c[o * stride + s], dm);
+            let ym = faer::MatMut::from_row_major_slice_mut(&mut y, p, len);
+            bo.run_with(simd, &[x], &[stride], &u, len, ym, None);
+            return y;
+        };
+        // the second source: slots sp.. renumbered from 0, stride - sp
+        let s0: Vec<usize> = slots.iter().copied().filter(|&s| s < sp).collect();
+        let s1: Vec<usize> = slots.iter().filter(|&&s| s >= sp).map(|&s| s - sp).collect();
+        let st1 = stride - sp;
+        let x0: Vec<f64> = (0..len).flat_map(|i| x[i * stride..i * stride + sp].to_vec()).collect();
+        let x1: Vec<f64> = (0..len)
+            .flat_map(|i| x[i * stride + sp..(i + 1) * stride].to_vec())
+            .collect();
+        if tiled {
+            let first = BlockOutputs::new(p, 0, vec![s1], |_, o, s| c[o * stride + s + sp], |_, _| 0.0);
+            let mut tiles = Tiles::new(p, 0);
+            first.run_tiles_with(simd, &[&x1], &[st1], &[], len, &mut tiles);
+            let second = BlockOutputs::new(p, m, vec![s0], |_, o, s| c[o * stride + s], dm);
+            let ym = faer::MatMut::from_row_major_slice_mut(&mut y, p, len);
+            second.run_with(simd, &[&x0], &[sp], &u, len, ym, Some(&tiles));
+            return y;
+        }
+        let bo = BlockOutputs::new(p, m, vec![s0, s1], |src, o, s| c[o * stride + s + src * sp], dm);
+        let ym = faer::MatMut::from_column_major_slice_mut(&mut y, p, len);
+        bo.run_with(simd, &[&x0, &x1], &[sp, st1], &u, len, ym, None);
+        // back to row-major
+        (0..p * len).map(|q| y[(q % len) * p + q / len]).collect()
+    };
+    Simd::available().into_iter().map(run).collect()
 }

@@ -230,6 +230,25 @@ fn random_modes(nm: usize, m: usize, seed: u64) -> (Vec<f64>, Vec<f64>, Mat<f64>
     (w, z, l)
 }
 
+/// The modes `w`, `z` as a coupled first-order system `A = T A0 T^-1` in
+/// a random basis `T` (noise plus `diag` on the diagonal: the larger, the
+/// better conditioned), `A0` the 2x2 blocks of each mode on the rows
+/// `(j, nm + j)`.
+fn random_basis(w: &[f64], z: &[f64], diag: f64, seed: u64) -> Mat<f64> {
+    let nm = w.len();
+    let t = Mat::from_fn(2 * nm, 2 * nm, |i, j| {
+        noise((i * 2 * nm + j) as u64, seed) + if i == j { diag } else { 0.0 }
+    });
+    let mut a0 = Mat::<f64>::zeros(2 * nm, 2 * nm);
+    for j in 0..nm {
+        a0[(j, nm + j)] = 1.0;
+        a0[(nm + j, j)] = -w[j] * w[j];
+        a0[(nm + j, nm + j)] = -2.0 * z[j] * w[j];
+    }
+    let t_inv = t.as_ref().partial_piv_lu().solve(Mat::<f64>::identity(2 * nm, 2 * nm));
+    &t * &a0 * &t_inv
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
@@ -327,10 +346,61 @@ proptest! {
         let ha: Vec<f64> = (0..nb * m).map(|i| noise(500 + i as u64, seed)).collect();
         let hb: Vec<f64> = (0..nb * m).map(|i| noise(700 + i as u64, seed)).collect();
         let u: Vec<f64> = (0..m * len).map(|i| noise(900 + i as u64, seed)).collect();
-        let (a, b) = packfatigue_core::lti_kernel::run_blocks_both_for_tests(&blocks, &ha, &hb, m, &u);
+        let all = packfatigue_core::lti_kernel::run_blocks_all_for_tests(&blocks, &ha, &hb, m, &u);
+        let a = &all[0];
         prop_assert_eq!(a.len(), if m == 0 { 0 } else { 2 * nb * len });
-        for (x, y) in a.iter().zip(&b) {
-            prop_assert_eq!(x.to_bits(), y.to_bits());
+        for b in &all[1..] {
+            prop_assert_eq!(b.len(), a.len());
+            for (x, y) in a.iter().zip(b) {
+                prop_assert_eq!(x.to_bits(), y.to_bits());
+            }
+        }
+    }
+
+    /// Every copy of the output products of the block kernel gives the
+    /// bits of a plain sum of products in the documented order (slots
+    /// ascending, then the inputs, fused multiply-adds from zero), for any
+    /// number of outputs (tiles of eight and a part tile), slots and
+    /// samples (groups of eight and a tail), from one buffer or two, into
+    /// row- or column-major outputs, or carried on from the tiled partial
+    /// sums of another product.
+    #[test]
+    fn block_outputs_copies_agree_with_the_plain_sum(
+        p in 1usize..20, ns in 0usize..30, m in 0usize..5, len in 1usize..30, seed in 0u64..1000,
+    ) {
+        let stride = ns + 3;
+        // the live slots: every slot but a few (padding left out)
+        let slots: Vec<usize> = (0..stride).filter(|s| s % 7 != 3).take(ns).collect();
+        let x: Vec<f64> = (0..stride * len).map(|i| noise(100 + i as u64, seed)).collect();
+        let c: Vec<f64> = (0..p * stride).map(|i| noise(3000 + i as u64, seed)).collect();
+        let d: Vec<f64> = (0..p * m).map(|i| noise(6000 + i as u64, seed)).collect();
+        let u: Vec<f64> = (0..m * len).map(|i| noise(8000 + i as u64, seed)).collect();
+        let split = 1 + seed as usize % (stride - 1).max(1);
+        // the plain sum over the slots in `order`, then the inputs
+        let want = |order: &[usize], o: usize, i: usize| {
+            let mut w = 0.0f64;
+            for &s in order {
+                w = c[o * stride + s].mul_add(x[i * stride + s], w);
+            }
+            for k in 0..m {
+                w = d[o * m + k].mul_add(u[k * len + i], w);
+            }
+            w
+        };
+        // one buffer, or two (ascending over both); or the partial sums of
+        // the upper slots handed to the product of the lower ones
+        let upper_first: Vec<usize> = slots.iter().copied().filter(|&s| s >= split)
+            .chain(slots.iter().copied().filter(|&s| s < split)).collect();
+        for (mode, order) in [(None, &slots), (Some((split, false)), &slots), (Some((split, true)), &upper_first)] {
+            let all = packfatigue_core::lti_kernel::block_outputs_all_for_tests(&x, stride, &slots, p, m, &c, &d, &u, mode);
+            for y in &all {
+                for o in 0..p {
+                    for i in 0..len {
+                        let w = want(order, o, i);
+                        prop_assert_eq!(y[o * len + i].to_bits(), w.to_bits(), "{:?} output {} sample {}", mode, o, i);
+                    }
+                }
+            }
         }
     }
 }
@@ -348,17 +418,7 @@ fn strided_inputs_give_the_same_bits() {
     let d = Mat::from_fn(2, m, |o, k| noise((o * m + k) as u64, 4));
     let modal = DiscreteSystem::modal(&w, &z, l.as_ref(), c.as_ref(), d.as_ref(), 5e-4).unwrap();
     // a coupled system: the modes in a random basis
-    let t = Mat::from_fn(2 * nm, 2 * nm, |i, j| {
-        noise((i * 2 * nm + j) as u64, 6) + if i == j { 3.0 } else { 0.0 }
-    });
-    let mut a0 = Mat::<f64>::zeros(2 * nm, 2 * nm);
-    for j in 0..nm {
-        a0[(j, nm + j)] = 1.0;
-        a0[(nm + j, j)] = -w[j] * w[j];
-        a0[(nm + j, nm + j)] = -2.0 * z[j] * w[j];
-    }
-    let t_inv = t.as_ref().partial_piv_lu().solve(Mat::<f64>::identity(2 * nm, 2 * nm));
-    let a = &t * &a0 * &t_inv;
+    let a = random_basis(&w, &z, 3.0, 6);
     let b = Mat::from_fn(2 * nm, m, |i, k| noise((i * m + k) as u64, 7));
     let cc = Mat::from_fn(2, 2 * nm, |o, s| noise((o * 2 * nm + s) as u64, 8));
     let coupled = DiscreteSystem::state_space(
@@ -419,9 +479,12 @@ fn decaying_states_are_flushed_to_zero_in_both_copies() {
     // one impulse, then nothing: |state| falls by about 0.6 per step
     let u: Vec<f64> = (0..len).map(|i| if i == 0 { 1.0 } else { 0.0 }).collect();
     let blocks = vec![[0.55, 0.2, -0.2, 0.55], [0.6, 0.0, 0.0, 0.3]];
-    let (a, b) = packfatigue_core::lti_kernel::run_blocks_both_for_tests(&blocks, &[1.0, 0.5], &[0.3, 1.0], 1, &u);
+    let all = packfatigue_core::lti_kernel::run_blocks_all_for_tests(&blocks, &[1.0, 0.5], &[0.3, 1.0], 1, &u);
+    let a = &all[0];
     assert_eq!(a.len(), 4 * len);
-    assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+    for b in &all[1..] {
+        assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
     assert!(!a.iter().any(|&x| subnormal(x)), "a block state went subnormal");
     assert!(
         a[a.len() - 4..].iter().all(|&x| x == 0.0),
@@ -433,4 +496,76 @@ fn decaying_states_are_flushed_to_zero_in_both_copies() {
     assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
     assert!(!a.iter().any(|&x| subnormal(x)), "a modal state went subnormal");
     assert!(a.iter().rev().take(6).all(|&x| x == 0.0));
+}
+
+/// A coupled system big enough to be split in two groups (40 conjugate
+/// pairs: 16 + 24 blocks) steps the same bits whether one long push runs
+/// its groups in parallel, block by block, or short pushes step them one
+/// after the other, with cuts that fall inside the blocks.
+#[test]
+fn split_coupled_system_gives_the_same_bits_in_parallel_and_in_pieces() {
+    let (nm, m, p, n) = (40, 3, 9, 6000);
+    let (w, z, _) = random_modes(nm, m, 11);
+    let a = random_basis(&w, &z, 12.0, 12);
+    let b = Mat::from_fn(2 * nm, m, |i, k| noise((i * m + k) as u64, 13));
+    // nine outputs: a tile of eight and one more
+    let c = Mat::from_fn(p, 2 * nm, |o, s| noise((o * 2 * nm + s) as u64, 14));
+    let d = Mat::from_fn(p, m, |o, k| noise((o * m + k) as u64, 15));
+    let sys = DiscreteSystem::state_space(
+        a.as_ref(),
+        b.as_ref(),
+        c.as_ref(),
+        d.as_ref(),
+        2e-4,
+        MethodChoice::Auto,
+        DEFAULT_MAX_CONDITION,
+    )
+    .unwrap();
+    let Method::ComplexModal { condition } = sys.method() else {
+        panic!("expected complex modes, got {:?}", sys.method())
+    };
+    assert!(condition < 1e4, "condition {condition:e}");
+    let u: Vec<f64> = (0..m * n).map(|i| noise(i as u64, 16)).collect();
+    let x0: Vec<f64> = (0..2 * nm).map(|i| 1e-3 * noise(i as u64, 17)).collect();
+    let run = |cuts: &[usize]| {
+        let mut integ = Integrator::new(sys.clone(), Some(&x0), vec![]).unwrap();
+        let mut y = vec![0.0; p * n];
+        let mut start = 0;
+        for &len in cuts {
+            let ur = MatRef::from_row_major_slice_with_stride(&u[start..], m, len, n);
+            integ.push(ur, rows_mut(&mut y[start..], p, len, n), None).unwrap();
+            start += len;
+        }
+        assert_eq!(start, n);
+        (y, integ.state())
+    };
+    // 6000 samples x 80 states: in parallel; the pieces are too short to be
+    let (y1, s1) = run(&[n]);
+    let (y2, s2) = run(&[1, 1023, 1500, 7, 2469, 1000]);
+    assert!(y1.iter().zip(&y2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(s1.iter().zip(&s2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    // and the outputs are those of the full-matrix stepping (another method;
+    // on this system, modes to 400 Hz in a basis of condition 3e3, the two
+    // agree to about 6e-9: a group left out or stepped twice would be off
+    // by order one)
+    let full = DiscreteSystem::state_space(
+        a.as_ref(),
+        b.as_ref(),
+        c.as_ref(),
+        d.as_ref(),
+        2e-4,
+        MethodChoice::Full,
+        DEFAULT_MAX_CONDITION,
+    )
+    .unwrap();
+    let mut integ = Integrator::new(full, Some(&x0), vec![]).unwrap();
+    let mut y3 = vec![0.0; p * n];
+    integ
+        .push(
+            MatRef::from_row_major_slice(&u, m, n),
+            MatMut::from_row_major_slice_mut(&mut y3, p, n),
+            None,
+        )
+        .unwrap();
+    assert!(rel_err(&y1, &y3) < 1e-7, "err {}", rel_err(&y1, &y3));
 }
