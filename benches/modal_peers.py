@@ -106,17 +106,27 @@ def sparse(args) -> None:
         print(f"  ratio eigsh / packfatigue: {t_sc / t_pf:.1f}x;"
               f" max |df|/f = {np.max(np.abs(f_pf - f_sc) / f_sc):.2e}")
 
-def alternate(f, g, repeat):
-    """Best-of times of f and g, called alternately (the machine is shared)."""
+def alternate(f, g, repeat, settle=0.05):
+    """Best-of times of f and g, called alternately (the machine is shared).
+
+    Each call starts ``settle`` seconds after the one before: OpenBLAS's
+    threads keep spinning for a while after a call returns and would take
+    the cores from whatever runs next (seen in the profile of packfatigue's
+    dense solver timed right after scipy's), and rayon's workers do the same
+    for a shorter time.
+    """
     bf = bg = np.inf
     rf = rg = None
     for _ in range(repeat):
+        time.sleep(settle)
         t0 = time.perf_counter()
         rf = f()
         t1 = time.perf_counter()
-        rg = g()
+        time.sleep(settle)
         t2 = time.perf_counter()
-        bf, bg = min(bf, t1 - t0), min(bg, t2 - t1)
+        rg = g()
+        t3 = time.perf_counter()
+        bf, bg = min(bf, t1 - t0), min(bg, t3 - t2)
     return bf, rf, bg, rg
 
 

@@ -41,6 +41,7 @@ use faer::{Accum, Col, Conj, Mat, MatRef, Par, Side, Spec};
 use crate::fe::{diagonal, spmv_into, Assembled};
 
 pub mod skyline;
+pub mod tridiag;
 use crate::fe_error::FeError;
 
 /// Which eigen solver.
@@ -121,7 +122,7 @@ fn shifted(
 /// conquer): the eigenvalues ascending, T's eigenvectors, and the reflectors
 /// (in `c` below the subdiagonal, block factors in `h`) that give C's
 /// eigenvectors as Q u.
-fn tridiagonal_eigen(mut c: Mat<f64>, par: Par) -> Result<TridiagonalEigen, FeError> {
+fn tridiagonal_eigen(mut c: Mat<f64>, subset: Option<usize>, par: Par) -> Result<TridiagonalEigen, FeError> {
     let n = c.nrows();
     let bs = recommended_block_size::<f64>(n, n).max(1);
     let mut h = Mat::<f64>::zeros(bs, n.saturating_sub(1));
@@ -136,6 +137,13 @@ fn tridiagonal_eigen(mut c: Mat<f64>, par: Par) -> Result<TridiagonalEigen, FeEr
     tridiag_in_place(c.as_mut(), h.as_mut(), par, stack, params.tridiag.into());
     let diag = Col::<f64>::from_fn(n, |i| c[(i, i)]);
     let sub = Col::<f64>::from_fn(n, |i| if i + 1 < n { c[(i + 1, i)] } else { 0.0 });
+    if let Some(k) = subset {
+        // the k largest only: bisection and inverse iteration
+        let d: Vec<f64> = (0..n).map(|i| diag[i]).collect();
+        let e: Vec<f64> = (0..n.saturating_sub(1)).map(|i| sub[i]).collect();
+        let (s, u) = tridiag::largest_eigenpairs(&d, &e, k);
+        return Ok(TridiagonalEigen { s, u, reflectors: c, h });
+    }
     let mut sd = Diag::<f64>::zeros(n);
     let mut u = Mat::<f64>::zeros(n, n);
     tridiagonal_self_adjoint_evd(
@@ -225,11 +233,15 @@ pub fn dense_eigen(
     let reach = skyline::column_reach(c.as_ref());
     skyline::forward_in_place(l, &first, c.as_mut(), |_, i1| (0, reach[i1 - 1]), par());
     skyline::right_transpose_lower_in_place(l, &first, c.as_mut(), par());
-    // tridiagonal form C = Q T Q^T and every eigenpair of T: mu = 1 / (lambda - sigma), ascending
-    let TridiagonalEigen { s, u, reflectors: c, h } = tridiagonal_eigen(c, par())?;
+    // tridiagonal form C = Q T Q^T and the eigenpairs of T, mu = 1 /
+    // (lambda - sigma): every one (ascending) by divide and conquer, or,
+    // for a few modes, the largest (descending) by bisection and inverse
+    // iteration, which skips the O(n^3) merges of the divide and conquer
+    let subset = nev.filter(|&k| 3 * k <= n);
+    let TridiagonalEigen { s, u, reflectors: c, h } = tridiagonal_eigen(c, subset, par())?;
     let mumax = s.iter().fold(0.0f64, |a, &x| a.max(x.abs()));
     // keep the modes with finite frequency (mu > 0), lowest (largest mu) first
-    let mut keep: Vec<usize> = (0..n).filter(|&i| s[i] > 1e-13 * mumax).collect();
+    let mut keep: Vec<usize> = (0..s.len()).filter(|&i| s[i] > 1e-13 * mumax).collect();
     keep.sort_by(|&a, &b| s[b].total_cmp(&s[a]));
     if let Some(nv) = nev {
         keep.truncate(nv);

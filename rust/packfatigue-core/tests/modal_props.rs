@@ -76,6 +76,35 @@ proptest! {
         }
     }
 
+    /// A few modes from the dense path (bisection and inverse iteration on
+    /// the tridiagonal form) are the first modes of all of them (divide
+    /// and conquer), mass-orthonormal and solving the problem, repeated
+    /// frequencies of symmetric frames included.
+    #[test]
+    fn a_few_dense_modes_are_the_first_of_all(seed in any::<u64>(), extra in 0usize..8, k in 1usize..24) {
+        let asm = assemble(&random_frame(seed, 12, extra, 2)).unwrap();
+        let all = solve(&asm.k, &asm.m, None, Method::Dense, SIGMA).unwrap();
+        let few = solve(&asm.k, &asm.m, Some(k), Method::Dense, SIGMA).unwrap();
+        prop_assert_eq!(few.lambda.len(), k);
+        let kdmax = diagonal(&asm.k).into_iter().fold(0.0, f64::max);
+        let scale = all.lambda[k - 1].abs().max(all.lambda[6].abs());
+        for c in 0..k {
+            prop_assert!((few.lambda[c] - all.lambda[c]).abs() <= 1e-10 * scale,
+                "mode {}: {} vs {}", c, few.lambda[c], all.lambda[c]);
+            let phi = column(&few.vectors, c);
+            let mphi = spmv(&asm.m, &phi);
+            let kphi = spmv(&asm.k, &phi);
+            for d in 0..k {
+                let want = if d == c { 1.0 } else { 0.0 };
+                let o = dot(&column(&few.vectors, d), &mphi);
+                prop_assert!((o - want).abs() < 1e-8, "modes {} and {}: psi^T M phi = {}", c, d, o);
+            }
+            let res = kphi.iter().zip(&mphi).map(|(kv, mv)| (kv - few.lambda[c] * mv).powi(2)).sum::<f64>().sqrt();
+            let sc = kdmax * dot(&phi, &phi).sqrt() + few.lambda[c].abs() * dot(&mphi, &mphi).sqrt();
+            prop_assert!(res <= 1e-10 * sc, "mode {}: residual {} of {}", c, res, sc);
+        }
+    }
+
     #[test]
     fn dense_and_lanczos_agree(seed in any::<u64>(), extra in 0usize..8) {
         // 12 nodes: 72 DOF, large enough for the Lanczos path with 10 modes
