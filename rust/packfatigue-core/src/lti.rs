@@ -883,10 +883,6 @@ pub struct Integrator {
     parts: Vec<Part>,
     /// Block transitions without kept states: the SIMD block kernel.
     blocks: Option<Box<BlockKernel>>,
-    /// A split system whose groups both step by the block kernel (no kept
-    /// states): the products of the second group's states, then those of
-    /// the first (and the direct term) carried on from them.
-    split_out: Option<Box<[BlockOutputs; 2]>>,
 }
 
 /// The block kernel of a [`Transition::Blocks`] system with its output
@@ -948,8 +944,8 @@ impl BlockKernel {
         let out = BlockOutputs::new(
             sys.p,
             m,
-            vec![slot.clone()],
-            |_, o, sl| sys.c[(o, row_of[sl])],
+            slot.clone(),
+            |o, sl| sys.c[(o, row_of[sl])],
             |o, k| sys.d_xi[(o, k)],
         );
         Some(Self { path, slot, out })
@@ -1143,29 +1139,9 @@ impl Integrator {
             None
         };
         let general = parts.is_empty() && sys.modal.is_none() && blocks.is_none();
-        let split_out =
-            (parts.len() == 2 && keep.is_empty() && parts.iter().all(|pt| pt.integ.blocks.is_some())).then(|| {
-                let product = |g: usize, direct: bool| {
-                    let integ = &parts[g].integ;
-                    let k = integ.blocks.as_deref().expect("checked above");
-                    let mut row_of = vec![0; 2 * k.path.nbp];
-                    for (r, &sl) in k.slot.iter().enumerate() {
-                        row_of[sl] = r;
-                    }
-                    BlockOutputs::new(
-                        sys.p,
-                        if direct { sys.m } else { 0 },
-                        vec![k.slot.clone()],
-                        |_, o, sl| integ.sys.c[(o, row_of[sl])],
-                        |o, kk| sys.d_xi[(o, kk)],
-                    )
-                };
-                Box::new([product(0, true), product(1, false)])
-            });
         Ok(Self {
             parts,
             blocks,
-            split_out,
             xi: vec![0.0; n],
             u_prev: vec![0.0; sys.m],
             x0_int,
@@ -1268,7 +1244,7 @@ impl Integrator {
                 }
             }
         }
-        if self.split_out.is_some() {
+        if self.split_blocks() {
             self.push_split_blocks(u, y);
         } else if !self.parts.is_empty() {
             self.push_parts(u, y, states);
@@ -1542,22 +1518,27 @@ impl Integrator {
             let kc = CHUNK.min(len - start);
             let uc: Vec<&[f64]> = u_rows.iter().map(|r| &r[start..start + kc]).collect();
             let sb = &mut sbuf[..2 * nbp * kc];
-            self.block_states(&uc, kc, sb);
+            // after the first chunk, the sample before is in the rows
+            let lead = usize::from(start > 0);
+            let ul: Vec<&[f64]> = u_rows.iter().map(|r| &r[start - lead..start + kc]).collect();
+            self.block_states(&ul, lead, kc, sb);
             if p > 0 {
                 let kern = self.blocks.as_deref().expect("checked above");
                 kern.out
-                    .run(&[sb], &[2 * nbp], &uc, kc, y.rb_mut().subcols_mut(start, kc), None);
+                    .run(sb, 2 * nbp, &uc, kc, y.rb_mut().subcols_mut(start, kc), None);
             }
             start += kc;
         }
     }
 
-    /// The states of the block kernel after each of the `len` samples `u`
-    /// (one row per input), sample-major (`2 nbp` per sample, the kernel's
-    /// slots) into `sb`. Step `i` is driven by the input of the sample
-    /// before: the first by the last input of the call before, or it is
-    /// the initial state.
-    fn block_states(&mut self, u: &[&[f64]], len: usize, sb: &mut [f64]) {
+    /// The states of the block kernel after each of `len` samples,
+    /// sample-major (`2 nbp` per sample, the kernel's slots) into `sb`: `u`
+    /// holds one row per input, the `len` samples after `lead` (0 or 1)
+    /// more. Step `i` is driven by the input of the sample before: the
+    /// first by the lead sample when given (it must be the last one
+    /// stepped), else by the last input of the call before, or it is the
+    /// initial state.
+    fn block_states(&mut self, u: &[&[f64]], lead: usize, len: usize, sb: &mut [f64]) {
         let Some(kern) = self.blocks.as_deref() else {
             unreachable!("block_states is only called for the block kernel")
         };
@@ -1565,11 +1546,18 @@ impl Integrator {
             return;
         }
         let bp = &kern.path;
-        let (nbp, m) = (bp.nbp, self.sys.m);
+        let nbp = bp.nbp;
         let mut x = vec![0.0; 2 * nbp];
         if self.started {
             for (r, &sl) in kern.slot.iter().enumerate() {
                 x[sl] = self.xi[r];
+            }
+            if lead == 1 {
+                // every step driven from the rows, in one run
+                let uk: Vec<&[f64]> = u.iter().map(|r| &r[..len]).collect();
+                bp.run(&uk, len, &mut x, &mut sb[..2 * nbp * len]);
+                self.finish_block_states(u, lead, len, &x);
+                return;
             }
             let prev: Vec<&[f64]> = self.u_prev.chunks_exact(1).collect();
             bp.run(&prev, 1, &mut x, &mut sb[..2 * nbp]);
@@ -1578,21 +1566,36 @@ impl Integrator {
             for (r, &sl) in kern.slot.iter().enumerate() {
                 let mut v = self.x0_int[r];
                 for (k, uk) in u.iter().enumerate() {
-                    v -= self.sys.gb[(r, k)] * uk[0];
+                    v -= self.sys.gb[(r, k)] * uk[lead];
                 }
                 x[sl] = v;
             }
             sb[..2 * nbp].copy_from_slice(&x);
             self.started = true;
         }
-        let uk: Vec<&[f64]> = u.iter().map(|r| &r[..len - 1]).collect();
+        let uk: Vec<&[f64]> = u.iter().map(|r| &r[lead..lead + len - 1]).collect();
         bp.run(&uk, len - 1, &mut x, &mut sb[2 * nbp..2 * nbp * len]);
-        for (k, uk) in u.iter().enumerate().take(m) {
-            self.u_prev[k] = uk[len - 1];
+        self.finish_block_states(u, lead, len, &x);
+    }
+
+    /// The end of [`Integrator::block_states`]: the last input and the
+    /// state (`x`, the kernel's slots) kept for the next call.
+    fn finish_block_states(&mut self, u: &[&[f64]], lead: usize, len: usize, x: &[f64]) {
+        let Some(kern) = self.blocks.as_deref() else {
+            unreachable!("block_states is only called for the block kernel")
+        };
+        for (k, uk) in u.iter().enumerate() {
+            self.u_prev[k] = uk[lead + len - 1];
         }
         for (r, &sl) in kern.slot.iter().enumerate() {
             self.xi[r] = x[sl];
         }
+    }
+
+    /// Whether this is a split system whose groups both step by the block
+    /// kernel (complex modes never keep states).
+    fn split_blocks(&self) -> bool {
+        self.parts.len() == 2 && self.keep.is_empty() && self.parts.iter().all(|pt| pt.integ.blocks.is_some())
     }
 
     /// `push` of a split integrator whose groups both step by the block
@@ -1608,11 +1611,17 @@ impl Integrator {
         let parallel = len * self.sys.n >= PARALLEL_MIN_WORK;
         let mut store = Vec::new();
         let u_rows = input_rows(u, &mut store);
-        let [out0, out1] = &**self.split_out.as_ref().expect("only called for split block kernels");
         let (p0, p1) = self.parts.split_at_mut(1);
         let (i0, i1) = (&mut p0[0].integ, &mut p1[0].integ);
-        let width = |i: &Integrator| 2 * i.blocks.as_deref().map_or(0, |k| k.path.nbp);
-        let (w0, w1) = (width(i0), width(i1));
+        // each group's own output product: the first has the direct term,
+        // the second's is zero (see `DiscreteSystem::part`), so its
+        // product carries no inputs (cloned: the groups step mutably below)
+        let out0 = i0.blocks.as_deref().expect("checked by split_blocks").out.clone();
+        let out1 = i1.blocks.as_deref().expect("checked by split_blocks").out.clone();
+        let (w0, w1) = (
+            2 * i0.blocks.as_deref().map_or(0, |k| k.path.nbp),
+            2 * i1.blocks.as_deref().map_or(0, |k| k.path.nbp),
+        );
         let cap = BLOCK_SAMPLES.min(len);
         let mut x0 = [vec![0.0; w0 * cap], vec![0.0; w0 * cap]];
         let mut x1 = vec![0.0; w1 * cap];
@@ -1636,22 +1645,23 @@ impl Integrator {
                 let before = (b > 0).then(|| span(b - 1));
                 let y_before = before.map(|(s, l)| y.rb_mut().subcols_mut(s, l));
                 let x1 = &mut x1;
+                // after the first block, the sample before is in the rows
+                let lead = usize::from(b > 0);
                 let run0 = || {
                     if let Some((s, l)) = now {
-                        i0.block_states(&rows(s, l), l, &mut cur0[..w0 * l]);
+                        i0.block_states(&rows(s - lead, l + lead), lead, l, &mut cur0[..w0 * l]);
                     }
                     if let (Some((s, l)), Some(yb)) = (before, y_before) {
                         if p > 0 {
-                            out0.run(&[&prev0[..w0 * l]], &[w0], &rows(s, l), l, yb, Some(prev_t));
+                            out0.run(&prev0[..w0 * l], w0, &rows(s, l), l, yb, Some(prev_t));
                         }
                     }
                 };
                 let mut run1 = || {
                     if let Some((s, l)) = now {
-                        let ub = rows(s, l);
-                        i1.block_states(&ub, l, &mut x1[..w1 * l]);
+                        i1.block_states(&rows(s - lead, l + lead), lead, l, &mut x1[..w1 * l]);
                         if p > 0 {
-                            out1.run_tiles(&[&x1[..w1 * l]], &[w1], &[], l, cur_t);
+                            out1.run_tiles(&x1[..w1 * l], w1, &[], l, cur_t);
                         }
                     }
                 };

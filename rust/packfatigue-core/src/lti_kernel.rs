@@ -798,22 +798,20 @@ unsafe fn tile512<const T: usize>(
 // the outputs of the kernel of complex modes
 
 /// The output products of [`BlockPath`] chunks, `y = C xi + D u`, on the
-/// sample-major states the kernel writes, from one or more state buffers
-/// (the groups of a split system): the outputs in tiles of eight (one
-/// vector), the live slots of each source one after the other. For each
-/// output and sample, every copy does the same fused multiply-adds from
-/// zero in the same order: the slots of the first source in ascending
-/// order, then those of the next, then the inputs.
+/// sample-major states the kernel writes: the outputs in tiles of eight
+/// (one vector), the live slots one after the other. For each output and
+/// sample, every copy does the same fused multiply-adds in the same order,
+/// from zero or from partial sums of another product (the other group of a
+/// split system): the slots in ascending order, then the inputs.
 #[derive(Clone, Debug)]
 pub(crate) struct BlockOutputs {
     /// Number of outputs.
     p: usize,
     /// Number of direct inputs (0 when `D` is zero).
     md: usize,
-    /// Slots with a state, ascending, of each source.
-    slots: Vec<Vec<usize>>,
-    /// `cw[(t * ns + j) * BLANES + o] = C[t * BLANES + o, j-th live slot]`
-    /// (`ns` the live slots of all sources).
+    /// Slots with a state, ascending.
+    slots: Vec<usize>,
+    /// `cw[(t * ns + j) * BLANES + o] = C[t * BLANES + o, slots[j]]`.
     cw: Vec<f64>,
     /// `dw[(t * md + k) * BLANES + o] = D[t * BLANES + o, k]`.
     dw: Vec<f64>,
@@ -888,21 +886,18 @@ impl Tiles {
 }
 
 impl BlockOutputs {
-    /// `c(src, o, s)` the output matrix on slot `s` of source `src`, for the
-    /// live slots `slots[src]`; `d(o, k)` the direct term (`m` inputs;
-    /// skipped when all zero).
+    /// `c(o, s)` the output matrix on slot `s` of the live slots `slots`;
+    /// `d(o, k)` the direct term (`m` inputs; skipped when all zero).
     pub fn new(
         p: usize,
         m: usize,
-        slots: Vec<Vec<usize>>,
-        c: impl Fn(usize, usize, usize) -> f64,
+        slots: Vec<usize>,
+        c: impl Fn(usize, usize) -> f64,
         d: impl Fn(usize, usize) -> f64,
     ) -> Self {
         let mut slots = slots;
-        for s in &mut slots {
-            s.sort_unstable();
-        }
-        let (ns, nt) = (slots.iter().map(Vec::len).sum::<usize>(), p.div_ceil(BLANES));
+        slots.sort_unstable();
+        let (ns, nt) = (slots.len(), p.div_ceil(BLANES));
         let md = if (0..p).any(|o| (0..m).any(|k| d(o, k) != 0.0)) {
             m
         } else {
@@ -912,12 +907,8 @@ impl BlockOutputs {
         let mut dw = vec![0.0; nt * md * BLANES];
         for o in 0..p {
             let (t, lane) = (o / BLANES, o % BLANES);
-            let live = slots
-                .iter()
-                .enumerate()
-                .flat_map(|(src, v)| v.iter().map(move |&sl| (src, sl)));
-            for (j, (src, sl)) in live.enumerate() {
-                cw[(t * ns + j) * BLANES + lane] = c(src, o, sl);
+            for (j, &sl) in slots.iter().enumerate() {
+                cw[(t * ns + j) * BLANES + lane] = c(o, sl);
             }
             for k in 0..md {
                 dw[(t * md + k) * BLANES + lane] = d(o, k);
@@ -927,41 +918,30 @@ impl BlockOutputs {
     }
 
     /// The outputs of `len` samples into `y` (`p x len`, any strides):
-    /// `xs[src]` the states of each source (sample `i` at
-    /// `xs[src][i * strides[src]..]`), `u[k][i]` input `k` at sample `i`
-    /// (unused when `D` is zero); the sums start from `init` (partial sums
-    /// from [`BlockOutputs::run_tiles`] of another product) or from zero.
+    /// `x` the states (sample `i` at `x[i * stride..]`), `u[k][i]` input `k`
+    /// at sample `i` (unused when `D` is zero); the sums start from `init`
+    /// (partial sums from [`BlockOutputs::run_tiles`] of another product)
+    /// or from zero.
     pub fn run(
         &self,
-        xs: &[&[f64]],
-        strides: &[usize],
+        x: &[f64],
+        stride: usize,
         u: &[&[f64]],
         len: usize,
-        mut y: faer::MatMut<'_, f64>,
+        y: faer::MatMut<'_, f64>,
         init: Option<&Tiles>,
     ) {
-        assert!(y.nrows() == self.p && y.ncols() == len, "output of the wrong shape");
-        let out = OutRows::of(&mut y);
-        // SAFETY: `out` is the whole of `y`, whose shape is asserted
-        unsafe { self.run_into(Simd::best(), xs, strides, u, len, out, init) };
+        self.run_with(Simd::best(), x, stride, u, len, y, init);
     }
 
     /// The sums of `len` samples as tiles (for another product to start
     /// from), into `dst` (resized).
-    pub fn run_tiles(&self, xs: &[&[f64]], strides: &[usize], u: &[&[f64]], len: usize, dst: &mut Tiles) {
-        self.run_tiles_with(Simd::best(), xs, strides, u, len, dst);
+    pub fn run_tiles(&self, x: &[f64], stride: usize, u: &[&[f64]], len: usize, dst: &mut Tiles) {
+        self.run_tiles_with(Simd::best(), x, stride, u, len, dst);
     }
 
     /// [`BlockOutputs::run_tiles`] on a given copy.
-    pub fn run_tiles_with(
-        &self,
-        simd: Simd,
-        xs: &[&[f64]],
-        strides: &[usize],
-        u: &[&[f64]],
-        len: usize,
-        dst: &mut Tiles,
-    ) {
+    pub fn run_tiles_with(&self, simd: Simd, x: &[f64], stride: usize, u: &[&[f64]], len: usize, dst: &mut Tiles) {
         let need = self.p.div_ceil(BLANES) * BLANES * len;
         if dst.data.len() < need {
             dst.data.resize(need, 0.0);
@@ -974,7 +954,7 @@ impl BlockOutputs {
             tiled: Some(len),
         };
         // SAFETY: the tiles hold `p` (rounded up) outputs of `len` samples
-        unsafe { self.run_into(simd, xs, strides, u, len, out, None) };
+        unsafe { self.run_into(simd, x, stride, u, len, out, None) };
     }
 
     /// [`BlockOutputs::run`] on a given copy (one of [`Simd::available`]).
@@ -982,8 +962,8 @@ impl BlockOutputs {
     pub fn run_with(
         &self,
         simd: Simd,
-        xs: &[&[f64]],
-        strides: &[usize],
+        x: &[f64],
+        stride: usize,
         u: &[&[f64]],
         len: usize,
         mut y: faer::MatMut<'_, f64>,
@@ -992,7 +972,7 @@ impl BlockOutputs {
         assert!(y.nrows() == self.p && y.ncols() == len, "output of the wrong shape");
         let out = OutRows::of(&mut y);
         // SAFETY: `out` is the whole of `y`, whose shape is asserted
-        unsafe { self.run_into(simd, xs, strides, u, len, out, init) };
+        unsafe { self.run_into(simd, x, stride, u, len, out, init) };
     }
 
     /// # Safety
@@ -1001,24 +981,18 @@ impl BlockOutputs {
     unsafe fn run_into(
         &self,
         simd: Simd,
-        xs: &[&[f64]],
-        strides: &[usize],
+        x: &[f64],
+        stride: usize,
         u: &[&[f64]],
         len: usize,
         out: OutRows,
         init: Option<&Tiles>,
     ) {
+        assert!(self.slots.last().is_none_or(|&s| s < stride), "slot beyond the stride");
         assert!(
-            xs.len() == self.slots.len() && strides.len() == self.slots.len(),
-            "one buffer per source"
+            len == 0 || x.len() >= (len - 1) * stride + self.slots.last().map_or(0, |&s| s + 1),
+            "states too short"
         );
-        for ((x, &st), sl) in xs.iter().zip(strides).zip(&self.slots) {
-            assert!(sl.last().is_none_or(|&s| s < st), "slot beyond the stride");
-            assert!(
-                len == 0 || x.len() >= (len - 1) * st + sl.last().map_or(0, |&s| s + 1),
-                "states too short"
-            );
-        }
         assert!(
             u.len() >= self.md && u.iter().take(self.md).all(|r| r.len() >= len),
             "input too short"
@@ -1036,8 +1010,8 @@ impl BlockOutputs {
         // the SIMD copies run on CPUs that have them
         let k = Kernel {
             bo: self,
-            xs,
-            strides,
+            x,
+            stride,
             u,
             len,
             init,
@@ -1058,8 +1032,8 @@ impl BlockOutputs {
 /// The arguments of the output kernels.
 struct Kernel<'a> {
     bo: &'a BlockOutputs,
-    xs: &'a [&'a [f64]],
-    strides: &'a [usize],
+    x: &'a [f64],
+    stride: usize,
     u: &'a [&'a [f64]],
     len: usize,
     /// Partial sums to start from, tiled (`len` samples).
@@ -1074,7 +1048,7 @@ struct Kernel<'a> {
 #[inline(always)]
 unsafe fn outputs_generic(k: &Kernel<'_>, i0: usize) {
     let bo = k.bo;
-    let ns: usize = bo.slots.iter().map(Vec::len).sum();
+    let ns = bo.slots.len();
     for o in 0..bo.p {
         let (t, lane) = (o / BLANES, o % BLANES);
         let cw = &bo.cw[t * ns * BLANES..(t + 1) * ns * BLANES];
@@ -1083,13 +1057,9 @@ unsafe fn outputs_generic(k: &Kernel<'_>, i0: usize) {
                 Some(ip) => *ip.add((t * k.len + i) * BLANES + lane),
                 None => 0.0f64,
             };
-            let mut j = 0;
-            for ((x, &st), sl) in k.xs.iter().zip(k.strides).zip(&bo.slots) {
-                let xi = &x[i * st..];
-                for &s in sl {
-                    acc = cw[j * BLANES + lane].mul_add(xi[s], acc);
-                    j += 1;
-                }
+            let xi = &k.x[i * k.stride..];
+            for (j, &s) in bo.slots.iter().enumerate() {
+                acc = cw[j * BLANES + lane].mul_add(xi[s], acc);
             }
             for (kk, uk) in k.u.iter().enumerate().take(bo.md) {
                 acc = bo.dw[(t * bo.md + kk) * BLANES + lane].mul_add(uk[i], acc);
@@ -1110,7 +1080,7 @@ unsafe fn outputs_fma(k: &Kernel<'_>) {
     use std::arch::x86_64::*;
     let bo = k.bo;
     let (len, y) = (k.len, k.out);
-    let ns: usize = bo.slots.iter().map(Vec::len).sum();
+    let ns = bo.slots.len();
     let md = bo.md;
     let full = len / LANES * LANES;
     for t in 0..bo.p.div_ceil(BLANES) {
@@ -1129,15 +1099,12 @@ unsafe fn outputs_fma(k: &Kernel<'_>) {
                         *a = _mm256_loadu_pd(ip.add((t * len + i + si) * BLANES + half * LANES));
                     }
                 }
-                let mut cw = bo.cw.as_ptr().add(t * ns * BLANES + half * LANES);
-                for ((x, &st), sl) in k.xs.iter().zip(k.strides).zip(&bo.slots) {
-                    let xs = x.as_ptr().add(i * st);
-                    for &s in sl {
-                        let c = _mm256_loadu_pd(cw);
-                        cw = cw.add(BLANES);
-                        for (si, a) in acc.iter_mut().enumerate() {
-                            *a = _mm256_fmadd_pd(c, _mm256_broadcast_sd(&*xs.add(si * st + s)), *a);
-                        }
+                let cw = bo.cw.as_ptr().add(t * ns * BLANES + half * LANES);
+                let (xs, st) = (k.x.as_ptr().add(i * k.stride), k.stride);
+                for (j, &s) in bo.slots.iter().enumerate() {
+                    let c = _mm256_loadu_pd(cw.add(j * BLANES));
+                    for (si, a) in acc.iter_mut().enumerate() {
+                        *a = _mm256_fmadd_pd(c, _mm256_broadcast_sd(&*xs.add(si * st + s)), *a);
                     }
                 }
                 for (kk, uk) in k.u.iter().enumerate().take(md) {
@@ -1188,7 +1155,7 @@ unsafe fn outputs_avx512(k: &Kernel<'_>) {
     use std::arch::x86_64::*;
     let bo = k.bo;
     let (len, y) = (k.len, k.out);
-    let ns: usize = bo.slots.iter().map(Vec::len).sum();
+    let ns = bo.slots.len();
     let md = bo.md;
     let full = len / BLANES * BLANES;
     for t in 0..bo.p.div_ceil(BLANES) {
@@ -1202,15 +1169,12 @@ unsafe fn outputs_avx512(k: &Kernel<'_>) {
                     *a = _mm512_loadu_pd(ip.add((t * len + i + si) * BLANES));
                 }
             }
-            let mut cw = bo.cw.as_ptr().add(t * ns * BLANES);
-            for ((x, &st), sl) in k.xs.iter().zip(k.strides).zip(&bo.slots) {
-                let xs = x.as_ptr().add(i * st);
-                for &s in sl {
-                    let c = _mm512_loadu_pd(cw);
-                    cw = cw.add(BLANES);
-                    for (si, a) in acc.iter_mut().enumerate() {
-                        *a = _mm512_fmadd_pd(c, _mm512_set1_pd(*xs.add(si * st + s)), *a);
-                    }
+            let cw = bo.cw.as_ptr().add(t * ns * BLANES);
+            let (xs, st) = (k.x.as_ptr().add(i * k.stride), k.stride);
+            for (j, &s) in bo.slots.iter().enumerate() {
+                let c = _mm512_loadu_pd(cw.add(j * BLANES));
+                for (si, a) in acc.iter_mut().enumerate() {
+                    *a = _mm512_fmadd_pd(c, _mm512_set1_pd(*xs.add(si * st + s)), *a);
                 }
             }
             for (kk, uk) in k.u.iter().enumerate().take(md) {
@@ -1326,11 +1290,11 @@ pub fn run_blocks_all_for_tests(blocks: &[[f64; 4]], ha: &[f64], hb: &[f64], m: 
 /// Every available copy of the block output products (portable first) on
 /// the states `x` (`len` samples, `stride` apart, `slots` live), `c`
 /// (`p x stride`, row-major), `d` (`p x m`) and `u` (`m x len`): the
-/// outputs (`p x len`, row-major) of each. `split = None`: one buffer into
-/// row-major rows; `Some((sp, false))`: the slots from `sp` on as a second
-/// buffer (its own stride), into column-major rows; `Some((sp, true))`: the
-/// partial sums of the slots from `sp` on as tiles, then the product of
-/// the others (and `D`) started from them.
+/// outputs (`p x len`, row-major) of each. `split = None`: into row-major
+/// rows; `Some((sp, false))`: into column-major rows; `Some((sp, true))`:
+/// the partial sums of the slots from `sp` on as tiles (their states in a
+/// buffer of their own), then the product of the others (and `D`) started
+/// from them.
 #[doc(hidden)]
 #[allow(clippy::too_many_arguments)]
 pub fn block_outputs_all_for_tests(
@@ -1349,34 +1313,37 @@ pub fn block_outputs_all_for_tests(
     let dm = |o: usize, k: usize| d[o * m + k];
     let run = |simd: Simd| -> Vec<f64> {
         let mut y = vec![f64::NAN; p * len];
-        let Some((sp, tiled)) = split else {
-            let bo = BlockOutputs::new(p, m, vec![slots.to_vec()], |_, o, s| c[o * stride + s], dm);
-            let ym = faer::MatMut::from_row_major_slice_mut(&mut y, p, len);
-            bo.run_with(simd, &[x], &[stride], &u, len, ym, None);
-            return y;
-        };
-        // the second source: slots sp.. renumbered from 0, stride - sp
-        let s0: Vec<usize> = slots.iter().copied().filter(|&s| s < sp).collect();
-        let s1: Vec<usize> = slots.iter().filter(|&&s| s >= sp).map(|&s| s - sp).collect();
-        let st1 = stride - sp;
-        let x0: Vec<f64> = (0..len).flat_map(|i| x[i * stride..i * stride + sp].to_vec()).collect();
-        let x1: Vec<f64> = (0..len)
-            .flat_map(|i| x[i * stride + sp..(i + 1) * stride].to_vec())
-            .collect();
-        if tiled {
-            let first = BlockOutputs::new(p, 0, vec![s1], |_, o, s| c[o * stride + s + sp], |_, _| 0.0);
-            let mut tiles = Tiles::new(p, 0);
-            first.run_tiles_with(simd, &[&x1], &[st1], &[], len, &mut tiles);
-            let second = BlockOutputs::new(p, m, vec![s0], |_, o, s| c[o * stride + s], dm);
-            let ym = faer::MatMut::from_row_major_slice_mut(&mut y, p, len);
-            second.run_with(simd, &[&x0], &[sp], &u, len, ym, Some(&tiles));
-            return y;
+        match split {
+            None => {
+                let bo = BlockOutputs::new(p, m, slots.to_vec(), |o, s| c[o * stride + s], dm);
+                let ym = faer::MatMut::from_row_major_slice_mut(&mut y, p, len);
+                bo.run_with(simd, x, stride, &u, len, ym, None);
+                y
+            }
+            Some((_, false)) => {
+                let bo = BlockOutputs::new(p, m, slots.to_vec(), |o, s| c[o * stride + s], dm);
+                let ym = faer::MatMut::from_column_major_slice_mut(&mut y, p, len);
+                bo.run_with(simd, x, stride, &u, len, ym, None);
+                // back to row-major
+                (0..p * len).map(|q| y[(q % len) * p + q / len]).collect()
+            }
+            Some((sp, true)) => {
+                // the upper slots renumbered from 0 in a buffer of stride - sp
+                let s0: Vec<usize> = slots.iter().copied().filter(|&s| s < sp).collect();
+                let s1: Vec<usize> = slots.iter().filter(|&&s| s >= sp).map(|&s| s - sp).collect();
+                let st1 = stride - sp;
+                let x1: Vec<f64> = (0..len)
+                    .flat_map(|i| x[i * stride + sp..(i + 1) * stride].to_vec())
+                    .collect();
+                let first = BlockOutputs::new(p, 0, s1, |o, s| c[o * stride + s + sp], |_, _| 0.0);
+                let mut tiles = Tiles::new(p, 0);
+                first.run_tiles_with(simd, &x1, st1, &[], len, &mut tiles);
+                let second = BlockOutputs::new(p, m, s0, |o, s| c[o * stride + s], dm);
+                let ym = faer::MatMut::from_row_major_slice_mut(&mut y, p, len);
+                second.run_with(simd, x, stride, &u, len, ym, Some(&tiles));
+                y
+            }
         }
-        let bo = BlockOutputs::new(p, m, vec![s0, s1], |src, o, s| c[o * stride + s + src * sp], dm);
-        let ym = faer::MatMut::from_column_major_slice_mut(&mut y, p, len);
-        bo.run_with(simd, &[&x0, &x1], &[sp, st1], &u, len, ym, None);
-        // back to row-major
-        (0..p * len).map(|q| y[(q % len) * p + q / len]).collect()
     };
     Simd::available().into_iter().map(run).collect()
 }

@@ -361,9 +361,9 @@ proptest! {
     /// bits of a plain sum of products in the documented order (slots
     /// ascending, then the inputs, fused multiply-adds from zero), for any
     /// number of outputs (tiles of eight and a part tile), slots and
-    /// samples (groups of eight and a tail), from one buffer or two, into
-    /// row- or column-major outputs, or carried on from the tiled partial
-    /// sums of another product.
+    /// samples (groups of eight and a tail), into row- or column-major
+    /// outputs, or carried on from the tiled partial sums of another
+    /// product.
     #[test]
     fn block_outputs_copies_agree_with_the_plain_sum(
         p in 1usize..20, ns in 0usize..30, m in 0usize..5, len in 1usize..30, seed in 0u64..1000,
@@ -387,8 +387,8 @@ proptest! {
             }
             w
         };
-        // one buffer, or two (ascending over both); or the partial sums of
-        // the upper slots handed to the product of the lower ones
+        // into row- or column-major rows; or the partial sums of the upper
+        // slots handed to the product of the lower ones
         let upper_first: Vec<usize> = slots.iter().copied().filter(|&s| s >= split)
             .chain(slots.iter().copied().filter(|&s| s < split)).collect();
         for (mode, order) in [(None, &slots), (Some((split, false)), &slots), (Some((split, true)), &upper_first)] {

@@ -39,8 +39,9 @@ pub fn largest_eigenpairs(d: &[f64], e: &[f64], k: usize) -> (Vec<f64>, Mat<f64>
     if k == 0 {
         return (Vec::new(), Mat::zeros(n, 0));
     }
-    let lambda = largest_eigenvalues(d, e, k);
-    let norm = gershgorin(d, e).iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let bounds = gershgorin(d, e);
+    let lambda = largest_eigenvalues(d, e, k, bounds);
+    let norm = bounds[0].abs().max(bounds[1].abs());
     let mut v = Mat::<f64>::zeros(n, k);
     let mut start = 0;
     for j in 0..k {
@@ -95,11 +96,10 @@ fn counts_below(d: &[f64], e2: &[f64], x: &[f64; 8], pivmin: f64) -> [usize; 8] 
 
 /// The `k` largest eigenvalues, descending, by bisection: eight at a time,
 /// each in its own interval, [`BISECTIONS`] halvings of the Gershgorin
-/// interval.
-fn largest_eigenvalues(d: &[f64], e: &[f64], k: usize) -> Vec<f64> {
+/// interval `[glo, ghi]`.
+fn largest_eigenvalues(d: &[f64], e: &[f64], k: usize, [glo, ghi]: [f64; 2]) -> Vec<f64> {
     let n = d.len();
     let e2: Vec<f64> = e.iter().map(|v| v * v).collect();
-    let [glo, ghi] = gershgorin(d, e);
     let scale = glo.abs().max(ghi.abs()).max(f64::MIN_POSITIVE);
     // widen a little so both ends are strict bounds
     let (glo, ghi) = (
