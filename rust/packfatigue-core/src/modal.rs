@@ -39,8 +39,10 @@ use faer::sparse::{SparseColMat, Triplet};
 use faer::{Accum, Col, Conj, Mat, MatRef, Par, Side, Spec};
 
 use crate::fe::{diagonal, spmv_into, Assembled};
+use crate::lti_kernel::Simd;
 
 pub mod skyline;
+pub mod reduce;
 pub mod tridiag;
 use crate::fe_error::FeError;
 
@@ -134,7 +136,13 @@ fn tridiagonal_eigen(mut c: Mat<f64>, subset: Option<usize>, par: Par) -> Result
         params,
     ));
     let stack = MemStack::new(&mut buf);
-    tridiag_in_place(c.as_mut(), h.as_mut(), par, stack, params.tridiag.into());
+    if Simd::best() == Simd::Avx512 {
+        // this crate's reduction, 1.5-2x faer's on this hardware (docs/benchmarks.md)
+        let threads = if n >= 384 { par.degree() } else { 1 };
+        reduce::tridiagonalise(c.as_mut(), h.as_mut(), threads, Simd::Avx512);
+    } else {
+        tridiag_in_place(c.as_mut(), h.as_mut(), par, stack, params.tridiag.into());
+    }
     let diag = Col::<f64>::from_fn(n, |i| c[(i, i)]);
     let sub = Col::<f64>::from_fn(n, |i| if i + 1 < n { c[(i + 1, i)] } else { 0.0 });
     if let Some(k) = subset {
