@@ -106,14 +106,15 @@ def sparse(args) -> None:
         print(f"  ratio eigsh / packfatigue: {t_sc / t_pf:.1f}x;"
               f" max |df|/f = {np.max(np.abs(f_pf - f_sc) / f_sc):.2e}")
 
-def alternate(f, g, repeat, settle=0.05):
+def alternate(f, g, repeat, settle=0.25):
     """Best-of times of f and g, called alternately (the machine is shared).
 
     Each call starts ``settle`` seconds after the one before: OpenBLAS's
-    threads keep spinning for a while after a call returns and would take
-    the cores from whatever runs next (seen in the profile of packfatigue's
-    dense solver timed right after scipy's), and rayon's workers do the same
-    for a shorter time.
+    threads keep spinning after a call returns (2**28 cycles by default,
+    ``OPENBLAS_THREAD_TIMEOUT``: about 0.09 s here) and would take the cores
+    from whatever runs next (seen in the profile of packfatigue's dense
+    solver timed right after scipy's); rayon's workers do the same for a
+    shorter time.
     """
     bf = bg = np.inf
     rf = rg = None

@@ -41,8 +41,8 @@ use faer::{Accum, Col, Conj, Mat, MatRef, Par, Side, Spec};
 use crate::fe::{diagonal, spmv_into, Assembled};
 use crate::lti_kernel::Simd;
 
-pub mod skyline;
 pub mod reduce;
+pub mod skyline;
 pub mod tridiag;
 use crate::fe_error::FeError;
 

@@ -13,6 +13,20 @@ fn mat_to_py<'py>(py: Python<'py>, m: &Mat<f64>) -> Bound<'py, PyArray2<f64>> {
     Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py)
 }
 
+/// The same values in column-major (Fortran) order: a copy column by column,
+/// for the mode shapes, which are large (n_free x n_modes) and only ever
+/// multiplied on from the left.
+fn mat_to_py_f<'py>(py: Python<'py>, m: &Mat<f64>) -> Bound<'py, PyArray2<f64>> {
+    use numpy::ndarray::ShapeBuilder;
+    let mut data = Vec::with_capacity(m.nrows() * m.ncols());
+    for j in 0..m.ncols() {
+        data.extend(m.col(j).iter().copied());
+    }
+    Array2::from_shape_vec((m.nrows(), m.ncols()).f(), data)
+        .expect("the shape is the matrix's")
+        .into_pyarray(py)
+}
+
 type ModesOut<'py> = (
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray2<f64>>,
@@ -41,7 +55,7 @@ fn fe_modes<'py>(
     };
     Ok((
         r.eigen.lambda.clone().into_pyarray(py),
-        mat_to_py(py, &r.eigen.vectors),
+        mat_to_py_f(py, &r.eigen.vectors),
         r.is_rigid.into_pyarray(py),
         used.to_string(),
     ))

@@ -30,10 +30,12 @@
 //! blocked Householder products give the eigenvectors back unchanged.
 
 use crate::lti_kernel::Simd;
-use faer::linalg::householder::{make_householder_in_place, upgrade_householder_factor};
+use faer::linalg::householder::upgrade_householder_factor;
 use faer::reborrow::ReborrowMut;
-use faer::{ColMut, MatMut, Par};
+use faer::{MatMut, Par};
 use std::sync::atomic::{AtomicUsize, Ordering};
+
+mod serial;
 
 /// Columns per block dealt to one thread.
 const CB: usize = 8;
@@ -47,10 +49,17 @@ struct Shared {
     a: *mut f64,
     cs: usize,
     n: usize,
-    u: *mut f64,
+    /// u and v, trading places each step: v of step k is u of step k + 1
+    uv: [*mut f64; 2],
     w: *mut f64,
-    v: *mut f64,
     s: *mut f64,
+}
+
+impl Shared {
+    /// (u, v) of step k: the previous step's reflector and this one's.
+    fn uv(&self, k: usize) -> (*mut f64, *mut f64) {
+        (self.uv[(k + 1) % 2], self.uv[k % 2])
+    }
 }
 
 // SAFETY: see the access rules on the struct; the two counters order every
@@ -108,9 +117,8 @@ pub fn tridiagonalise(a: MatMut<'_, f64>, mut h: MatMut<'_, f64>, threads: usize
         a: base,
         cs,
         n,
-        u: u.as_mut_ptr(),
+        uv: [v.as_mut_ptr(), u.as_mut_ptr()],
         w: w.as_mut_ptr(),
-        v: v.as_mut_ptr(),
         s: s.as_mut_ptr(),
     };
     let mut taus = vec![0.0f64; n - 1];
@@ -140,31 +148,24 @@ pub fn tridiagonalise(a: MatMut<'_, f64>, mut h: MatMut<'_, f64>, threads: usize
         }
         let _quit = Quit(&go);
         for (k, tau_k) in taus.iter_mut().enumerate() {
-            let tau;
+            let (u, v) = sh.uv(k);
+            let m = n - k - 1;
             // SAFETY: the helpers are idle between steps (each has reported
-            // the last step done), so the first thread owns everything here
-            unsafe {
-                let col = base.add(k * cs);
-                if k > 0 {
-                    // the previous step's update of column k, ahead of the pass
-                    let wk = *sh.w.add(k);
-                    let uk = *sh.u.add(k);
-                    for i in k..n {
-                        *col.add(i) -= *sh.u.add(i) * wk + *sh.w.add(i) * uk;
-                    }
-                }
-                let m = n - k - 1;
-                let head = &mut *col.add(k + 1);
-                let tail = ColMut::from_raw_parts_mut(col.add(k + 2), m - 1, 1);
-                let info = make_householder_in_place(head, tail);
-                *tau_k = info.tau;
+            // the last step done), so the first thread owns everything here;
+            // the slices are of distinct buffers
+            let tau = unsafe {
+                let col = std::slice::from_raw_parts_mut(base.add(k * cs + k), n - k);
+                let u = std::slice::from_raw_parts(u.add(k), n - k);
+                let w = std::slice::from_raw_parts(sh.w.add(k), n - k);
+                let v = std::slice::from_raw_parts_mut(v.add(k + 1), m);
+                *tau_k = serial::start_step(simd, col, u, w, v, k > 0);
                 // faer's factor is 1 / tau, infinite for a column already reduced
-                tau = if info.tau.is_finite() { 1.0 / info.tau } else { 0.0 };
-                *sh.v.add(k + 1) = 1.0;
-                for i in k + 2..n {
-                    *sh.v.add(i) = *col.add(i);
+                if tau_k.is_finite() {
+                    1.0 / *tau_k
+                } else {
+                    0.0
                 }
-            }
+            };
             go.store(k + 1, Ordering::Release);
             // SAFETY: step k is open; column blocks and rows of s are disjoint
             unsafe { pass(sh, 0, nt, k, simd) };
@@ -173,29 +174,19 @@ pub fn tridiagonalise(a: MatMut<'_, f64>, mut h: MatMut<'_, f64>, threads: usize
             }
             // SAFETY: every helper has reported step k done
             unsafe {
-                let (u, w, v) = (sh.u, sh.w, sh.v);
-                let mut pv = 0.0;
-                for i in k + 1..n {
-                    let mut acc = *sh.s.add(i);
-                    for t in 1..nt {
-                        acc += *sh.s.add(t * n + i);
-                    }
-                    let p = tau * acc;
-                    *w.add(i) = p;
-                    pv += p * *v.add(i);
-                }
-                let c = 0.5 * tau * pv;
-                for i in k + 1..n {
-                    *w.add(i) -= c * *v.add(i);
-                    *u.add(i) = *v.add(i);
-                }
+                let s = std::slice::from_raw_parts(sh.s as *const f64, nt * n);
+                let w = std::slice::from_raw_parts_mut(sh.w.add(k + 1), m);
+                let v = std::slice::from_raw_parts(v.add(k + 1) as *const f64, m);
+                serial::finish_step(simd, s, n, k + 1, tau, w, v);
             }
         }
         // the last step's update of the last diagonal entry
         // SAFETY: all passes are over
         unsafe {
             let last = base.add((n - 1) * cs + n - 1);
-            *last -= 2.0 * *sh.u.add(n - 1) * *sh.w.add(n - 1);
+            // u of step n - 1 is the last step's v
+            let (u, _) = sh.uv(n - 1);
+            *last -= 2.0 * *u.add(n - 1) * *sh.w.add(n - 1);
         }
     });
     // faer's block factors from the reflectors, as its own reduction makes them
@@ -233,16 +224,16 @@ unsafe fn pass(sh: Shared, t: usize, nt: usize, k: usize, simd: Simd) {
         let hi = ((b + 1) * CB).min(n);
         let mut j = lo;
         // groups of four aligned to the block, the columns before one singly
-        while j < hi && (j % 4 != 0 || j + 4 > hi) {
-            columns::<1>(sh, s, j, simd);
+        while j < hi && (!j.is_multiple_of(4) || j + 4 > hi) {
+            columns::<1>(sh, s, k, j, simd);
             j += 1;
         }
         while j + 4 <= hi {
-            columns::<4>(sh, s, j, simd);
+            columns::<4>(sh, s, k, j, simd);
             j += 4;
         }
         while j < hi {
-            columns::<1>(sh, s, j, simd);
+            columns::<1>(sh, s, k, j, simd);
             j += 1;
         }
         b += nt;
@@ -255,8 +246,9 @@ unsafe fn pass(sh: Shared, t: usize, nt: usize, k: usize, simd: Simd) {
 /// # Safety
 /// The step must be open and the columns this thread's.
 #[inline]
-unsafe fn columns<const C: usize>(sh: Shared, s: *mut f64, j: usize, simd: Simd) {
-    let (u, w, v) = (sh.u as *const f64, sh.w as *const f64, sh.v as *const f64);
+unsafe fn columns<const C: usize>(sh: Shared, s: *mut f64, k: usize, j: usize, simd: Simd) {
+    let (u, v) = sh.uv(k);
+    let (u, w, v) = (u as *const f64, sh.w as *const f64, v as *const f64);
     let cols: [*mut f64; C] = std::array::from_fn(|c| sh.a.add((j + c) * sh.cs));
     let uj: [f64; C] = std::array::from_fn(|c| *u.add(j + c));
     let wj: [f64; C] = std::array::from_fn(|c| *w.add(j + c));
@@ -457,14 +449,20 @@ mod tests {
         for j in 0..n {
             for i in 0..n {
                 let err = (back[(i, j)] - a[(i, j)]).abs();
-                assert!(err <= tol, "n {n}, {threads} threads, {simd:?}: (Q T Q^T - A)[{i},{j}] = {err:e}");
+                assert!(
+                    err <= tol,
+                    "n {n}, {threads} threads, {simd:?}: (Q T Q^T - A)[{i},{j}] = {err:e}"
+                );
             }
         }
         let qtq = q.transpose() * &q;
         for j in 0..n {
             for i in 0..n {
                 let want = if i == j { 1.0 } else { 0.0 };
-                assert!((qtq[(i, j)] - want).abs() < 1e-13 * n.max(1) as f64, "Q not orthogonal at n {n}");
+                assert!(
+                    (qtq[(i, j)] - want).abs() < 1e-13 * n.max(1) as f64,
+                    "Q not orthogonal at n {n}"
+                );
             }
         }
         if n > 0 {
@@ -472,7 +470,12 @@ mod tests {
             let et = t.self_adjoint_eigen(Side::Lower).unwrap();
             let (sa, st) = (ea.S().column_vector(), et.S().column_vector());
             for i in 0..n {
-                assert!((sa[i] - st[i]).abs() <= tol, "eigenvalue {i} of n {n}: {} against {}", st[i], sa[i]);
+                assert!(
+                    (sa[i] - st[i]).abs() <= tol,
+                    "eigenvalue {i} of n {n}: {} against {}",
+                    st[i],
+                    sa[i]
+                );
             }
         }
         (d, e)
@@ -480,7 +483,10 @@ mod tests {
 
     #[test]
     fn reduction_reproduces_the_matrix_for_every_copy_thread_count_and_block_size() {
-        for (case, &n) in [1usize, 2, 3, 4, 5, 8, 9, 12, 17, 31, 33, 64, 100, 130].iter().enumerate() {
+        for (case, &n) in [1usize, 2, 3, 4, 5, 8, 9, 12, 17, 31, 33, 64, 100, 130]
+            .iter()
+            .enumerate()
+        {
             let a = random_symmetric(n, 11 + case as u64);
             for simd in Simd::available() {
                 for threads in [1, 2, 3] {
@@ -501,6 +507,18 @@ mod tests {
         for simd in Simd::available() {
             for threads in [1, 2, 4] {
                 check(&a, 0, 16, threads, simd);
+            }
+        }
+    }
+
+    #[test]
+    fn tiny_and_huge_matrices_take_the_scaled_norm() {
+        // sums of squares near 1e-300 and 1e300 would lose digits or overflow
+        for scale in [1e-150, 1e150] {
+            let r = random_symmetric(37, 21);
+            let a = Mat::from_fn(37, 37, |i, j| scale * r[(i, j)]);
+            for simd in Simd::available() {
+                check(&a, 0, 8, 2, simd);
             }
         }
     }
