@@ -34,9 +34,9 @@ use faer::linalg::householder::{
 use faer::linalg::matmul::matmul;
 use faer::linalg::qr::no_pivoting::factor::recommended_block_size;
 use faer::linalg::solvers::Solve;
-use faer::reborrow::ReborrowMut;
+use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Accum, Col, Conj, Mat, MatRef, Par, Side, Spec};
+use faer::{Accum, Col, Conj, Mat, MatMut, MatRef, Par, Side, Spec};
 
 use crate::fe::{diagonal, spmv_into, Assembled};
 use crate::lti_kernel::Simd;
@@ -282,23 +282,7 @@ pub fn dense_eigen(
     // the top of the spectrum (small mu) carries a relative error of about
     // eps * mu_max / mu in the scaling by 1 / sqrt(mu): normalise each
     // vector against M itself (a sparse product per vector)
-    {
-        use rayon::prelude::*;
-        vectors.par_col_iter_mut().for_each_init(
-            || vec![0.0f64; n],
-            |mphi, mut phi| {
-                if let Some(p) = phi.rb_mut().try_as_col_major_mut() {
-                    let p = p.as_slice_mut();
-                    spmv_into(m, p, mphi);
-                    let g = dot(p, mphi);
-                    if g > 0.0 {
-                        let f = 1.0 / g.sqrt();
-                        p.iter_mut().for_each(|v| *v *= f);
-                    }
-                }
-            },
-        );
-    }
+    normalise_against(m, vectors.as_mut());
     Ok(Eigen {
         lambda,
         vectors,
@@ -506,6 +490,47 @@ pub fn lanczos(
             });
         }
     }
+}
+
+/// Scale each column phi of `x` to phi^T A phi = 1 (A sparse, stored whole:
+/// both triangles). Eight columns at a time, interleaved, so that each
+/// stored entry of A serves eight vectors with one load of theirs.
+fn normalise_against(a: &SparseColMat<usize, f64>, x: MatMut<'_, f64>) {
+    use rayon::prelude::*;
+    const W: usize = 8;
+    let a = a.as_ref();
+    let cp = a.symbolic().col_ptr();
+    let ri = a.symbolic().row_idx();
+    let val = a.val();
+    let n = x.nrows();
+    let mut cols: Vec<_> = x.col_iter_mut().collect();
+    cols.par_chunks_mut(W).for_each(|group| {
+        let mut xt = vec![[0.0f64; W]; n];
+        for (c, col) in group.iter().enumerate() {
+            for (i, v) in col.rb().iter().enumerate() {
+                xt[i][c] = *v;
+            }
+        }
+        let mut g = [0.0f64; W];
+        for (j, xj) in xt.iter().enumerate() {
+            let mut s = [0.0f64; W];
+            for (&i, &v) in ri[cp[j]..cp[j + 1]].iter().zip(&val[cp[j]..cp[j + 1]]) {
+                let xi = &xt[i];
+                for l in 0..W {
+                    s[l] += v * xi[l];
+                }
+            }
+            for l in 0..W {
+                g[l] += xj[l] * s[l];
+            }
+        }
+        for (c, col) in group.iter_mut().enumerate() {
+            if g[c] > 0.0 {
+                let f = 1.0 / g[c].sqrt();
+                col.rb_mut().iter_mut().for_each(|v| *v *= f);
+            }
+        }
+    });
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
