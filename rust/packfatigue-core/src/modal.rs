@@ -229,11 +229,10 @@ pub fn dense_eigen(
     }
     // L keeps the row envelope of A: the solves below skip the zeros outside it
     let first = skyline::row_envelope(a.as_ref());
-    let llt = a.llt(Side::Lower).map_err(|_| FeError::NotPositiveDefinite {
+    skyline::cholesky_in_place(a.as_mut(), &first, par()).map_err(|_| FeError::NotPositiveDefinite {
         what: "K - sigma M is not positive definite: the model has negative stiffness or a massless mechanism".into(),
     })?;
-    drop(a);
-    let l = llt.L();
+    let l = a.as_ref();
     // C = L^-1 M L^-T in one buffer: W = L^-1 M (zero above each column's
     // first nonzero of M), then the lower triangle of C = W L^-T, which is
     // all the reduction reads

@@ -20,6 +20,67 @@ use faer::{Accum, MatMut, MatRef, Par};
 /// Rows per block.
 const NB: usize = 64;
 
+/// Cholesky factorisation A = L L^T in place (lower triangle read and
+/// overwritten; the upper one is left alone) that works only inside the row
+/// envelope `first` of A (see [`row_envelope`]). Blocked, right-looking: for
+/// each block of NB columns, faer's dense factorisation of the diagonal block,
+/// a triangular solve for the rows below that reach into the block, and a
+/// product updating the square those rows span. Rows beyond the last one
+/// reaching into a block are zero there and stay zero, so the work is about
+/// n b^2 flops for a half bandwidth b instead of n^3 / 3. Fails with the
+/// index of a pivot that is not positive.
+pub fn cholesky_in_place(mut a: MatMut<'_, f64>, first: &[usize], par: Par) -> Result<(), usize> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::cholesky::llt::factor::{cholesky_in_place as dense, cholesky_in_place_scratch};
+    use faer::linalg::matmul::triangular::{self, BlockStructure};
+    let n = a.nrows();
+    assert!(a.ncols() == n && first.len() == n);
+    let mut buf = MemBuffer::new(cholesky_in_place_scratch::<f64>(NB, Par::Seq, Default::default()));
+    // reach[k] = 1 + the last row whose envelope starts at or before column k
+    let mut reach = vec![0usize; n];
+    for (i, &f) in first.iter().enumerate() {
+        reach[f] = reach[f].max(i + 1);
+    }
+    for k in 1..n {
+        reach[k] = reach[k].max(reach[k - 1]).max(k + 1);
+    }
+    let mut k0 = 0;
+    while k0 < n {
+        let k1 = (k0 + NB).min(n);
+        let last = reach[k1 - 1].max(k1);
+        let nb = k1 - k0;
+        dense(
+            a.rb_mut().submatrix_mut(k0, k0, nb, nb),
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut buf),
+            Default::default(),
+        )
+        .map_err(|faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index }| k0 + index)?;
+        if last > k1 {
+            let (top, bottom) = a.rb_mut().split_at_row_mut(k1);
+            let l11 = top.rb().submatrix(k0, k0, nb, nb);
+            let (left, right) = bottom.split_at_col_mut(k1);
+            let mut p = left.submatrix_mut(0, k0, last - k1, nb);
+            // P = A21 L11^-T, i.e. L11 P^T = A21^T
+            solve_lower_triangular_in_place(l11, p.rb_mut().transpose_mut(), par);
+            triangular::matmul(
+                right.submatrix_mut(0, 0, last - k1, last - k1),
+                BlockStructure::TriangularLower,
+                Accum::Add,
+                p.rb(),
+                BlockStructure::Rectangular,
+                p.rb().transpose(),
+                BlockStructure::Rectangular,
+                -1.0,
+                par,
+            );
+        }
+        k0 = k1;
+    }
+    Ok(())
+}
+
 /// first[i] = the first column j <= i with a[i, j] != 0 in the lower
 /// triangle of `a` (i when the row has none below the diagonal).
 pub fn row_envelope(a: MatRef<'_, f64>) -> Vec<usize> {
@@ -195,6 +256,40 @@ mod tests {
             }
         }
         d
+    }
+
+    #[test]
+    fn envelope_cholesky_matches_the_dense_one() {
+        for (n, seed) in [(1, 3u64), (2, 5), (63, 7), (64, 11), (65, 13), (200, 17), (333, 19)] {
+            let a = banded_spd(n, seed);
+            let first = row_envelope(a.as_ref());
+            let l0 = a.llt(Side::Lower).unwrap().L().to_owned();
+            for par in [Par::Seq, Par::rayon(2)] {
+                // garbage in the upper triangle, which must be neither read nor written
+                let mut l = Mat::from_fn(n, n, |i, j| if i >= j { a[(i, j)] } else { f64::NAN });
+                cholesky_in_place(l.as_mut(), &first, par).unwrap();
+                let scale = 1.0 + l0.norm_max();
+                for j in 0..n {
+                    for i in 0..n {
+                        if i >= j {
+                            assert!((l[(i, j)] - l0[(i, j)]).abs() < 1e-13 * scale, "n = {n}, ({i}, {j})");
+                        } else {
+                            assert!(l[(i, j)].is_nan(), "upper triangle written at ({i}, {j})");
+                        }
+                    }
+                }
+                for i in 0..n {
+                    for j in 0..first[i] {
+                        assert_eq!(l[(i, j)], 0.0, "fill outside the envelope at ({i}, {j})");
+                    }
+                }
+            }
+        }
+        // a matrix that is not positive definite names its pivot
+        let mut a = banded_spd(150, 23);
+        a[(97, 97)] = -1.0;
+        let first = row_envelope(a.as_ref());
+        assert_eq!(cholesky_in_place(a.as_mut(), &first, Par::Seq), Err(97));
     }
 
     #[test]
