@@ -83,7 +83,8 @@ fn wait_until(mut f: impl FnMut() -> bool) {
     }
 }
 
-/// Tells the helper threads to stop, also when the first thread unwinds.
+/// Tells the other threads to stop waiting, also when this one unwinds: the
+/// first thread's `go` counter, or a helper's `done` counter.
 struct Quit<'a>(&'a AtomicUsize);
 
 impl Drop for Quit<'_> {
@@ -128,6 +129,9 @@ pub fn tridiagonalise(a: MatMut<'_, f64>, mut h: MatMut<'_, f64>, threads: usize
         for t in 1..nt {
             let (go, done) = (&go, &done[t]);
             scope.spawn(move || {
+                // a helper that unwinds releases the first thread, which then
+                // stops too (thread::scope passes the panic on)
+                let _quit = Quit(done);
                 let mut seen = 0usize;
                 loop {
                     let mut g = 0;
@@ -170,7 +174,12 @@ pub fn tridiagonalise(a: MatMut<'_, f64>, mut h: MatMut<'_, f64>, threads: usize
             // SAFETY: step k is open; column blocks and rows of s are disjoint
             unsafe { pass(sh, 0, nt, k, simd) };
             for d in &done[1..] {
-                wait_until(|| d.load(Ordering::Acquire) == k + 1);
+                let mut g = 0;
+                wait_until(|| {
+                    g = d.load(Ordering::Acquire);
+                    g == k + 1 || g == QUIT
+                });
+                assert!(g != QUIT, "a thread of the tridiagonal reduction stopped");
             }
             // SAFETY: every helper has reported step k done
             unsafe {
