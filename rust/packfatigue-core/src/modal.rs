@@ -137,8 +137,9 @@ fn tridiagonal_eigen(mut c: Mat<f64>, subset: Option<usize>, par: Par) -> Result
     ));
     let stack = MemStack::new(&mut buf);
     if Simd::best() == Simd::Avx512 {
-        // this crate's reduction, 1.5-2x faer's on this hardware (docs/benchmarks.md)
-        let threads = if n >= 384 { par.degree() } else { 1 };
+        // this crate's reduction, 1.4-2x faer's here (docs/benchmarks.md); two
+        // threads pay from n of about 500 (one streams the matrix through L3)
+        let threads = if n >= 512 { par.degree() } else { 1 };
         reduce::tridiagonalise(c.as_mut(), h.as_mut(), threads, Simd::Avx512);
     } else {
         tridiag_in_place(c.as_mut(), h.as_mut(), par, stack, params.tridiag.into());

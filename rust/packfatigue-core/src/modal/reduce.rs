@@ -272,10 +272,22 @@ unsafe fn columns<const C: usize>(sh: Shared, s: *mut f64, k: usize, j: usize, s
             acc[c] += x * *v.add(i);
         }
     }
+    let g = Group {
+        cols,
+        u,
+        w,
+        v,
+        s,
+        r0: top,
+        n: sh.n,
+        uj,
+        wj,
+        vj,
+    };
     let body = match simd {
         #[cfg(target_arch = "x86_64")]
-        Simd::Avx512 => body_avx512::<C>(cols, u, w, v, s, top, sh.n, uj, wj, vj),
-        _ => body_portable::<C>(cols, u, w, v, s, top, sh.n, uj, wj, vj),
+        Simd::Avx512 => body_avx512::<C>(&g),
+        _ => body_portable::<C>(&g),
     };
     for c in 0..C {
         // the diagonal entry went into s_j twice, as A_jj v_j
@@ -284,11 +296,10 @@ unsafe fn columns<const C: usize>(sh: Shared, s: *mut f64, k: usize, j: usize, s
     }
 }
 
-/// Rows r0..n of the columns: update, store, accumulate the product. Returns
-/// each column's dot product with v over those rows.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-unsafe fn body_portable<const C: usize>(
+/// C columns of the pass below their top triangle: the columns, the
+/// vectors (u, w: the previous step's update; v: this step's reflector; s:
+/// this thread's product) and the columns' own entries of u, w, v.
+struct Group<const C: usize> {
     cols: [*mut f64; C],
     u: *const f64,
     w: *const f64,
@@ -299,7 +310,24 @@ unsafe fn body_portable<const C: usize>(
     uj: [f64; C],
     wj: [f64; C],
     vj: [f64; C],
-) -> [f64; C] {
+}
+
+/// Rows r0..n of the columns: update, store, accumulate the product. Returns
+/// each column's dot product with v over those rows.
+#[inline]
+unsafe fn body_portable<const C: usize>(g: &Group<C>) -> [f64; C] {
+    let Group {
+        cols,
+        u,
+        w,
+        v,
+        s,
+        r0,
+        n,
+        uj,
+        wj,
+        vj,
+    } = *g;
     let mut acc = [0.0f64; C];
     for i in r0..n {
         let (ui, wi, vi) = (*u.add(i), *w.add(i), *v.add(i));
@@ -316,45 +344,33 @@ unsafe fn body_portable<const C: usize>(
 }
 
 #[cfg(target_arch = "x86_64")]
-#[allow(clippy::too_many_arguments)]
 #[target_feature(enable = "avx512f")]
-unsafe fn body_avx512<const C: usize>(
-    cols: [*mut f64; C],
-    u: *const f64,
-    w: *const f64,
-    v: *const f64,
-    s: *mut f64,
-    r0: usize,
-    n: usize,
-    uj: [f64; C],
-    wj: [f64; C],
-    vj: [f64; C],
-) -> [f64; C] {
+unsafe fn body_avx512<const C: usize>(g: &Group<C>) -> [f64; C] {
     use std::arch::x86_64::*;
+    let Group {
+        cols,
+        u,
+        w,
+        v,
+        s,
+        r0,
+        n,
+        uj,
+        wj,
+        vj,
+    } = *g;
     let nw: [__m512d; C] = std::array::from_fn(|c| _mm512_set1_pd(-wj[c]));
     let nu: [__m512d; C] = std::array::from_fn(|c| _mm512_set1_pd(-uj[c]));
     let vv: [__m512d; C] = std::array::from_fn(|c| _mm512_set1_pd(vj[c]));
     let mut acc: [__m512d; C] = [_mm512_setzero_pd(); C];
+    // whole vectors, then the last few rows under a mask
     let mut i = r0;
-    while i + 8 <= n {
-        let ui = _mm512_loadu_pd(u.add(i));
-        let wi = _mm512_loadu_pd(w.add(i));
-        let vi = _mm512_loadu_pd(v.add(i));
-        let mut si = _mm512_loadu_pd(s.add(i));
-        for c in 0..C {
-            let p = cols[c].add(i);
-            let mut x = _mm512_loadu_pd(p);
-            x = _mm512_fmadd_pd(ui, nw[c], x);
-            x = _mm512_fmadd_pd(wi, nu[c], x);
-            _mm512_storeu_pd(p, x);
-            si = _mm512_fmadd_pd(x, vv[c], si);
-            acc[c] = _mm512_fmadd_pd(x, vi, acc[c]);
-        }
-        _mm512_storeu_pd(s.add(i), si);
-        i += 8;
-    }
-    if i < n {
-        let k: __mmask8 = ((1u32 << (n - i)) - 1) as __mmask8;
+    while i < n {
+        let k: __mmask8 = if n - i >= 8 {
+            0xff
+        } else {
+            ((1u32 << (n - i)) - 1) as __mmask8
+        };
         let ui = _mm512_maskz_loadu_pd(k, u.add(i));
         let wi = _mm512_maskz_loadu_pd(k, w.add(i));
         let vi = _mm512_maskz_loadu_pd(k, v.add(i));
@@ -369,6 +385,7 @@ unsafe fn body_avx512<const C: usize>(
             acc[c] = _mm512_fmadd_pd(x, vi, acc[c]);
         }
         _mm512_mask_storeu_pd(s.add(i), k, si);
+        i += 8;
     }
     std::array::from_fn(|c| _mm512_reduce_add_pd(acc[c]))
 }
@@ -441,17 +458,7 @@ mod tests {
     fn check(a: &Mat<f64>, pad: usize, bs: usize, threads: usize, simd: Simd) -> (Vec<f64>, Vec<f64>) {
         let n = a.nrows();
         let (d, e, q) = reduce(a, pad, bs, threads, simd);
-        let t = Mat::from_fn(n, n, |i, j| {
-            if i == j {
-                d[i]
-            } else if i == j + 1 {
-                e[j]
-            } else if j == i + 1 {
-                e[i]
-            } else {
-                0.0
-            }
-        });
+        let t = crate::modal::tridiag::dense_tridiagonal(&d, &e);
         let norm = a.norm_max().max(f64::MIN_POSITIVE);
         let back = &q * &t * q.transpose();
         let tol = 1e-13 * (n as f64).max(1.0) * norm;

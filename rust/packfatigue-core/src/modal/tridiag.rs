@@ -264,6 +264,24 @@ fn inverse_iteration(
     x
 }
 
+/// The tridiagonal matrix with diagonal `d` and sub- and superdiagonal `e`,
+/// dense (for tests).
+#[cfg(test)]
+pub(crate) fn dense_tridiagonal(d: &[f64], e: &[f64]) -> faer::Mat<f64> {
+    let n = d.len();
+    faer::Mat::from_fn(n, n, |i, j| {
+        if i == j {
+            d[i]
+        } else if i == j + 1 {
+            e[j]
+        } else if j == i + 1 {
+            e[i]
+        } else {
+            0.0
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -279,17 +297,7 @@ mod tests {
     /// The eigenpairs of faer's dense solver on the same T, descending.
     fn reference(d: &[f64], e: &[f64]) -> (Vec<f64>, Mat<f64>) {
         let n = d.len();
-        let t = Mat::from_fn(n, n, |i, j| {
-            if i == j {
-                d[i]
-            } else if i == j + 1 {
-                e[j]
-            } else if j == i + 1 {
-                e[i]
-            } else {
-                0.0
-            }
-        });
+        let t = dense_tridiagonal(d, e);
         let evd = t.as_ref().self_adjoint_eigen(faer::Side::Lower).unwrap();
         let s = evd.S().column_vector();
         let u = evd.U();
