@@ -316,20 +316,10 @@ struct Group<const C: usize> {
 /// each column's dot product with v over those rows.
 #[inline]
 unsafe fn body_portable<const C: usize>(g: &Group<C>) -> [f64; C] {
-    let Group {
-        cols,
-        u,
-        w,
-        v,
-        s,
-        r0,
-        n,
-        uj,
-        wj,
-        vj,
-    } = *g;
+    let (cols, uj, wj, vj) = (g.cols, g.uj, g.wj, g.vj);
+    let (u, w, v, s) = (g.u, g.w, g.v, g.s);
     let mut acc = [0.0f64; C];
-    for i in r0..n {
+    for i in g.r0..g.n {
         let (ui, wi, vi) = (*u.add(i), *w.add(i), *v.add(i));
         let mut si = *s.add(i);
         for c in 0..C {
@@ -347,24 +337,13 @@ unsafe fn body_portable<const C: usize>(g: &Group<C>) -> [f64; C] {
 #[target_feature(enable = "avx512f")]
 unsafe fn body_avx512<const C: usize>(g: &Group<C>) -> [f64; C] {
     use std::arch::x86_64::*;
-    let Group {
-        cols,
-        u,
-        w,
-        v,
-        s,
-        r0,
-        n,
-        uj,
-        wj,
-        vj,
-    } = *g;
-    let nw: [__m512d; C] = std::array::from_fn(|c| _mm512_set1_pd(-wj[c]));
-    let nu: [__m512d; C] = std::array::from_fn(|c| _mm512_set1_pd(-uj[c]));
-    let vv: [__m512d; C] = std::array::from_fn(|c| _mm512_set1_pd(vj[c]));
+    let (cols, u, w, v, s, n) = (g.cols, g.u, g.w, g.v, g.s, g.n);
+    let nw: [__m512d; C] = std::array::from_fn(|c| _mm512_set1_pd(-g.wj[c]));
+    let nu: [__m512d; C] = std::array::from_fn(|c| _mm512_set1_pd(-g.uj[c]));
+    let vv: [__m512d; C] = std::array::from_fn(|c| _mm512_set1_pd(g.vj[c]));
     let mut acc: [__m512d; C] = [_mm512_setzero_pd(); C];
     // whole vectors, then the last few rows under a mask
-    let mut i = r0;
+    let mut i = g.r0;
     while i < n {
         let k: __mmask8 = if n - i >= 8 {
             0xff
