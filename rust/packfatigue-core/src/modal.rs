@@ -8,9 +8,11 @@
 //!   loses the low modes of beam models, whose rotary mass is tiny next to
 //!   their rotational stiffness (errors of eps * lambda_max, i.e. 0.1 Hz on a
 //!   2 m steel beam); the shifted form keeps them to full precision, and works
-//!   with a singular (lumped) M. The solves with L skip the zeros outside
-//!   its row envelope ([`skyline`]); only the kept eigenvectors are
-//!   transformed back, and each is normalised against M at the end.
+//!   with a singular (lumped) M. The factorisation and the solves with L
+//!   skip the zeros outside its row envelope ([`skyline`]); the reduction to
+//!   tridiagonal form is [`reduce`]'s on AVX-512 CPUs, faer's elsewhere;
+//!   only the kept eigenvectors are transformed back, and each is
+//!   normalised against M at the end.
 //! * Sparse path: block shift-invert Lanczos. The operator
 //!   (K - sigma M)^-1 M is applied through faer's sparse Cholesky of
 //!   K - sigma M, with a negative shift sigma so that a free-free model
@@ -279,9 +281,10 @@ pub fn dense_eigen(
         vectors.as_mut().col_mut(col).iter_mut().for_each(|v| *v *= f);
     }
     skyline::backward_in_place(l, &first, vectors.as_mut(), par());
-    // the top of the spectrum (small mu) carries a relative error of about
-    // eps * mu_max / mu in the scaling by 1 / sqrt(mu): normalise each
-    // vector against M itself (a sparse product per vector)
+    // the scaling by 1 / sqrt(mu) alone leaves phi^T M phi off by up to
+    // 2e-8 at mu = 0.01 mu_max and 5e-6 at the top of the spectrum (the
+    // rounding in forming L^-1 M L^-T; measured on a 1,080-DOF lattice):
+    // normalise each vector against M itself
     normalise_against(m, vectors.as_mut());
     Ok(Eigen {
         lambda,

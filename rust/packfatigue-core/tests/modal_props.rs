@@ -118,3 +118,40 @@ proptest! {
         }
     }
 }
+
+/// A frame large enough (600 DOF) for the dense path to reduce on two
+/// threads: all its modes, against the Lanczos path for the first 20, and
+/// the first 20 mass-orthonormal with small residuals.
+#[test]
+fn a_600_dof_frame_solved_densely_on_two_threads() {
+    let asm = assemble(&random_frame(20261215, 100, 30, 5)).unwrap();
+    let nf = asm.n_free();
+    assert!(nf >= 512, "{nf} DOF: too few for the two-thread reduction");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let d = pool.install(|| solve(&asm.k, &asm.m, None, Method::Dense, SIGMA).unwrap());
+    let l = solve(&asm.k, &asm.m, Some(20), Method::Lanczos, SIGMA).unwrap();
+    assert_eq!(d.lambda.len(), nf);
+    let scale = l.lambda[19];
+    for (c, (a, b)) in d.lambda.iter().zip(&l.lambda).enumerate() {
+        assert!((a - b).abs() <= 1e-8 * scale, "mode {c}: dense {a} vs Lanczos {b}");
+    }
+    let kdmax = diagonal(&asm.k).into_iter().fold(0.0, f64::max);
+    for c in 0..20 {
+        let phi = column(&d.vectors, c);
+        let mphi = spmv(&asm.m, &phi);
+        let kphi = spmv(&asm.k, &phi);
+        for e in 0..20 {
+            let want = if e == c { 1.0 } else { 0.0 };
+            let o = dot(&column(&d.vectors, e), &mphi);
+            assert!((o - want).abs() < 1e-8, "modes {c} and {e}: psi^T M phi = {o}");
+        }
+        let res = kphi
+            .iter()
+            .zip(&mphi)
+            .map(|(k, m)| (k - d.lambda[c] * m).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let sc = kdmax * dot(&phi, &phi).sqrt() + d.lambda[c].abs() * dot(&mphi, &mphi).sqrt();
+        assert!(res <= 1e-10 * sc, "mode {c}: residual {res} of {sc}");
+    }
+}
