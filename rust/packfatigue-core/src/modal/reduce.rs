@@ -199,7 +199,11 @@ pub fn tridiagonalise(a: MatMut<'_, f64>, mut h: MatMut<'_, f64>, threads: usize
         }
     });
     // faer's block factors from the reflectors, as its own reduction makes them
+    // (`upgrade_householder_factor` is public but hidden from faer's docs; the
+    // Cargo.lock pins the version, and the tests apply the result)
     let b = h.nrows();
+    // SAFETY: the threads are joined; this is a shared view of `a`, which is
+    // not used otherwise from here on
     let a = unsafe { faer::MatRef::from_raw_parts(base as *const f64, n, n, 1, cs as isize) };
     let ess = a.submatrix(1, 0, n - 1, n - 1);
     let mut j = 0;
