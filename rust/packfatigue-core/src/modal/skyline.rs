@@ -20,6 +20,21 @@ use faer::{Accum, MatMut, MatRef, Par};
 /// Rows per block.
 const NB: usize = 64;
 
+/// reach[k] = one past the last row whose envelope starts at or before
+/// column k (at least k + 1): the rows below it are zero in columns 0..=k.
+fn envelope_reach(first: &[usize]) -> Vec<usize> {
+    let n = first.len();
+    let mut reach = vec![0usize; n];
+    for (i, &f) in first.iter().enumerate() {
+        reach[f] = reach[f].max(i + 1);
+    }
+    for k in 0..n {
+        let before = if k > 0 { reach[k - 1] } else { 0 };
+        reach[k] = reach[k].max(before).max(k + 1);
+    }
+    reach
+}
+
 /// Cholesky factorisation A = L L^T in place (lower triangle read and
 /// overwritten; the upper one is left alone) that works only inside the row
 /// envelope `first` of A (see [`row_envelope`]). Blocked, right-looking: for
@@ -36,18 +51,11 @@ pub fn cholesky_in_place(mut a: MatMut<'_, f64>, first: &[usize], par: Par) -> R
     let n = a.nrows();
     assert!(a.ncols() == n && first.len() == n);
     let mut buf = MemBuffer::new(cholesky_in_place_scratch::<f64>(NB, Par::Seq, Default::default()));
-    // reach[k] = 1 + the last row whose envelope starts at or before column k
-    let mut reach = vec![0usize; n];
-    for (i, &f) in first.iter().enumerate() {
-        reach[f] = reach[f].max(i + 1);
-    }
-    for k in 1..n {
-        reach[k] = reach[k].max(reach[k - 1]).max(k + 1);
-    }
+    let reach = envelope_reach(first);
     let mut k0 = 0;
     while k0 < n {
         let k1 = (k0 + NB).min(n);
-        let last = reach[k1 - 1].max(k1);
+        let last = reach[k1 - 1];
         let nb = k1 - k0;
         dense(
             a.rb_mut().submatrix_mut(k0, k0, nb, nb),
@@ -194,9 +202,9 @@ pub fn backward_in_place(l: MatRef<'_, f64>, first: &[usize], mut x: MatMut<'_, 
     let n = l.nrows();
     debug_assert_eq!(first.len(), n);
     debug_assert_eq!(x.nrows(), n);
-    // last[i1] = one past the last row r whose envelope reaches a column < i1
+    let reach = envelope_reach(first);
     for (i0, i1) in blocks(n).rev() {
-        let e = (i1..n).rev().find(|&r| first[r] < i1).map_or(i1, |r| r + 1);
+        let e = reach[i1 - 1];
         let (top, bottom) = x.rb_mut().split_at_row_mut(i1);
         let mut xi = top.subrows_mut(i0, i1 - i0);
         if e > i1 {
