@@ -47,6 +47,7 @@ from .modes import (
 )
 from .signals import read_signal, stats
 from .simulate import (
+    Fixture,
     LtiIntegrator,
     SampleRateWarning,
     check_sample_rate,
@@ -82,6 +83,7 @@ __all__ = [
     "LtiIntegrator",
     # shaker and full-vehicle simulations
     "shaker",
+    "Fixture",
     "vehicle",
     # excitation
     "PsdProfile",

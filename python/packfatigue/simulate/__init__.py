@@ -13,6 +13,7 @@ See ``docs/simulation.md``.
 from __future__ import annotations
 
 from . import shaker, vehicle
+from .fixture import Fixture
 from .integrate import LtiIntegrator, LtiResponse, simulate_lti
 from .modal import ModalResponse, simulate_modal
 from .rates import (
@@ -27,6 +28,7 @@ from .wheels import WheelInputs, wheel_inputs
 
 __all__ = [
     "DEFAULT_DAMPING",
+    "Fixture",
     "LtiIntegrator",
     "LtiResponse",
     "ModalResponse",

@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -45,39 +44,14 @@ from ..modes.solve import Modes
 from ..modes.solve import modes as _compute_modes
 from ..reference import ATTACHMENT_GROUPS, F_MAX_HZ, MEASURING_NODES
 from ..structure import Model
+from .fixture import Fixture, MountedModes, as_fixture, mount
+from .integrate import simulate_lti
 from .modal import simulate_modal
 from .rates import SampleRateWarning, check_sample_rate, modal_damping
 from .result import SimulationResult, mode_rows
 
-__all__ = ["MountedModes", "SimulationResult", "attachment_nodes_of", "mounted_modes", "simulate"]
+__all__ = ["Fixture", "MountedModes", "SimulationResult", "attachment_nodes_of", "mounted_modes", "simulate"]
 
-
-
-def rigid_heave(m: Modes, rows: np.ndarray, direction: Sequence[float] = (0.0, 0.0, 1.0),
-                *, node_comps: int = 3) -> np.ndarray:
-    """Coordinates ``alpha`` (in the modal basis of ``m``) of the rigid
-    translation along ``direction`` by 1 m, fitted on the translational
-    ``rows`` (node-major, ``node_comps`` components per node), with a check
-    that the rigid-body modes reproduce it."""
-    rigid = np.flatnonzero(m.is_rigid)
-    n_nodes = rows.size // node_comps
-    target = np.tile(np.asarray(direction, dtype=float), n_nodes)
-    if rigid.size == 0:
-        raise ValueError(
-            "the modes hold no rigid-body modes; the table (or the road) moves the pack as a "
-            "rigid body through them: keep them with modes.select(skip_rigid=False, ...)"
-        )
-    g = m.shapes[np.ix_(rows, rigid)]
-    a, *_ = np.linalg.lstsq(g, target, rcond=None)
-    res = np.linalg.norm(g @ a - target) / np.linalg.norm(target)
-    if res > 1e-6:
-        raise ValueError(
-            f"the rigid-body modes do not contain the vertical translation (residual {res:.2g}); "
-            "give the free-free modes with all 6 rigid-body modes (modes.select(skip_rigid=False))"
-        )
-    alpha = np.zeros(len(m))
-    alpha[rigid] = a
-    return alpha
 
 
 def attachment_nodes_of(model: Model) -> list[int]:
@@ -105,44 +79,16 @@ def _free_free(battery: Any, f_max_hz: float | None, drop: Sequence[int]) -> Mod
     return m.select(skip_rigid=False, drop=drop, f_max_hz=f_max_hz)
 
 
-@dataclass(frozen=True)
-class MountedModes:
-    """The pack on the table, in the free-free modal basis.
-
-    Attributes
-    ----------
-    free_free : Modes
-        The retained free-free modes (rigid included), ``n_ff`` of them.
-    frequencies_hz : ndarray, shape ``(n_mounted,)``
-        Natural frequencies of the mounted pack [Hz].
-    basis : ndarray, shape ``(n_ff, n_mounted)``
-        Mounted modes as combinations of the free-free ones (orthonormal).
-    participation : ndarray, shape ``(n_mounted,)``
-        ``Gamma = basis^T alpha`` [kg^0.5]: modal force per unit table
-        acceleration is ``-Gamma``.
-    alpha : ndarray, shape ``(n_ff,)``
-        Free-free coordinates of the rigid vertical translation by 1 m.
-    support : str
-        ``"rigid"`` or ``"springs"``.
-    """
-
-    free_free: Modes
-    frequencies_hz: np.ndarray
-    basis: np.ndarray
-    participation: np.ndarray
-    alpha: np.ndarray
-    support: str
-
-
 def mounted_modes(
     battery_modes_or_model: Any,
     *,
     attachment_nodes: Sequence[int] | None = None,
+    fixture: Fixture | str | None = None,
     support_stiffness_n_per_m: float | Sequence[float] | None = None,
     f_max_hz: float | None = F_MAX_HZ,
     drop_modes: Sequence[int] = (),
 ) -> MountedModes:
-    """Modes of the pack tied to the table, from its free-free modes.
+    """Modes of the pack held by the fixture, from its free-free modes.
 
     Parameters are those of `simulate`.
 
@@ -160,38 +106,17 @@ def mounted_modes(
         attachment_nodes = attachment_nodes_of(battery_modes_or_model)
     att = _node_list(attachment_nodes, "attachment_nodes")
     rows = mode_rows(m, att, "123", "attachment_nodes")
-    alpha = rigid_heave(m, rows)
-    g = m.shapes[rows]  # (3 n_att, n_ff)
-    om2 = np.where(m.is_rigid, 0.0, (2 * np.pi * m.frequencies_hz) ** 2)
-    if support_stiffness_n_per_m is None:
-        support = "rigid"
-        _u, s, vt = np.linalg.svd(g, full_matrices=True)
-        tol = max(g.shape) * np.finfo(float).eps * (s[0] if s.size else 0.0) * 1e3
-        rank = int(np.sum(s > tol))
-        n_basis = vt[rank:].T  # (n_ff, n_ff - rank)
-        k_red = n_basis.T @ (om2[:, None] * n_basis)
-        lam, psi = np.linalg.eigh(0.5 * (k_red + k_red.T)) if n_basis.shape[1] else (np.zeros(0), np.zeros((0, 0)))
-        basis = n_basis @ psi
+    if support_stiffness_n_per_m is not None:
+        if fixture is not None:
+            raise ValueError("give the fixture or support_stiffness_n_per_m, not both "
+                             "(Fixture.springs(k, c) is the flexible support)")
+        try:
+            fx = Fixture.springs(support_stiffness_n_per_m)
+        except ValueError as exc:
+            raise ValueError(f"support_stiffness_n_per_m: {exc} (None for a rigid table)") from None
     else:
-        support = "springs"
-        k = np.asarray(support_stiffness_n_per_m, dtype=float).reshape(-1)
-        if k.size == 1:
-            k = np.repeat(k, 3)
-        if k.size != 3 or not np.all(np.isfinite(k)) or np.any(k <= 0):
-            raise ValueError(
-                "support_stiffness_n_per_m must be > 0 [N/m]: one value for x, y and z or three "
-                f"(kx, ky, kz) per attachment point; got {support_stiffness_n_per_m!r} "
-                "(None for a rigid table)"
-            )
-        ks = np.tile(k, att.size)
-        k_tot = np.diag(om2) + g.T @ (ks[:, None] * g)
-        lam, basis = np.linalg.eigh(0.5 * (k_tot + k_tot.T))
-    lam = np.clip(lam, 0.0, None)
-    f = np.sqrt(lam) / (2 * np.pi)
-    gamma = basis.T @ alpha
-    if f.size and f[0] < 1e-6 * max(1.0, float(f.max())) and abs(gamma[0]) > 1e-9 * np.abs(gamma).max():
-        raise ValueError("the support leaves the pack free to move with the table; tie more DOFs")
-    return MountedModes(m, f, basis, gamma, alpha, support)
+        fx = as_fixture(fixture)
+    return mount(m, att, rows, fx, f_max_hz)
 
 
 def _drive(drive: Any, fs: float) -> tuple[np.ndarray, np.ndarray]:
@@ -235,6 +160,7 @@ def simulate(
     fs_hz: float,
     attachment_nodes: Sequence[int] | None = None,
     measuring_nodes: Sequence[int] = MEASURING_NODES,
+    fixture: Fixture | str | None = None,
     support_stiffness_n_per_m: float | Sequence[float] | None = None,
     f_max_hz: float | None = F_MAX_HZ,
     drop_modes: Sequence[int] = (),
@@ -272,10 +198,15 @@ def simulate(
     measuring_nodes : sequence of int, optional
         Nodes where the absolute vertical acceleration is output; default
         41000101, 41000148, 41000149, 41000152.
+    fixture : Fixture or "rigid", optional
+        How the attachment points are held (`packfatigue.Fixture`): rigid
+        (default, spherical joints to a rigid table), springs and dampers
+        per attachment point (``Fixture.springs``), or a fixture model
+        (``Fixture.from_model``).
     support_stiffness_n_per_m : float or (3,) array_like, optional
-        ``None`` (default): a rigid table. A number (or kx, ky, kz): a
-        flexible support, a spring of that stiffness [N/m] between every
-        attachment point and the table in each direction.
+        Shorthand for ``fixture=Fixture.springs(k)``: a spring of that
+        stiffness [N/m] between every attachment point and the table in
+        each direction (no damper).
     f_max_hz : float or None, optional
         Retain free-free modes up to this frequency [Hz]; default 200 (17
         flexible modes of the example pack, 14 in the study).
@@ -293,7 +224,9 @@ def simulate(
         ``(n_flexible, n_samples)`` participation of the retained flexible
         free-free modes, ``.mode_numbers``, ``.frequencies_hz``,
         ``.excitation`` (the table acceleration, (1, n_samples)),
-        ``.system_frequencies_hz`` (the mounted pack's modes).
+        ``.system_frequencies_hz`` (the mounted pack's modes),
+        ``.extras["support"]`` (the fixture's kind) and
+        ``.extras["fixture"]`` (its description).
 
     Raises
     ------
@@ -323,7 +256,7 @@ def simulate(
     True
     """
     fs = _positive(fs_hz, "fs_hz", "Hz")
-    mm = mounted_modes(battery_modes_or_model, attachment_nodes=attachment_nodes,
+    mm = mounted_modes(battery_modes_or_model, attachment_nodes=attachment_nodes, fixture=fixture,
                        support_stiffness_n_per_m=support_stiffness_n_per_m, f_max_hz=f_max_hz,
                        drop_modes=drop_modes)
     m = mm.free_free
@@ -340,16 +273,19 @@ def simulate(
     if n_mt:
         zeta = modal_damping(mm.frequencies_hz, damping)
         shapes = np.ascontiguousarray(phi_m @ mm.basis)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", SampleRateWarning)  # checked above, once
-            resp = simulate_modal(
-                (mm.frequencies_hz, shapes), a[None, :], fs_hz=fs, damping=zeta,
-                excitation="base", participation=mm.participation[:, None],
-                base_influence=r_m[:, None], output_dofs=np.arange(meas.size),
-                outputs=("acceleration",),
-            )
-        acc = resp.acceleration
-        eta = resp.modal
+        if mm.damping is None:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", SampleRateWarning)  # checked above, once
+                resp = simulate_modal(
+                    (mm.frequencies_hz, shapes), a[None, :], fs_hz=fs, damping=zeta,
+                    excitation="base", participation=mm.participation[:, None],
+                    base_influence=r_m[:, None], output_dofs=np.arange(meas.size),
+                    outputs=("acceleration",),
+                )
+            acc = resp.acceleration
+            eta = resp.modal
+        else:
+            acc, eta = _damped_support(mm, zeta, shapes, r_m, a, fs)
         q_rel = mm.basis @ eta
     else:
         acc = r_m[:, None] * a[None, :]
@@ -366,5 +302,28 @@ def simulate(
         kind="shaker",
         system_frequencies_hz=mm.frequencies_hz,
         extras={"relative_modal": eta, "table_displacement_m": z, "support": mm.support,
-                "method": "modal"},
+                "fixture": mm.description,
+                "method": "modal" if mm.damping is None else "complex-modal"},
     )
+
+
+def _damped_support(mm: MountedModes, zeta: np.ndarray, shapes: np.ndarray, r_m: np.ndarray,
+                    a: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarray]:
+    """The mounted pack with support dampers (non-proportional damping):
+    ``eta'' + (2 zeta omega + C_s) eta' + omega^2 eta = -Gamma z''`` as a
+    state space stepped exactly (`packfatigue.simulate_lti`); returns the
+    absolute accelerations at the outputs and ``eta``."""
+    assert mm.damping is not None
+    n = mm.frequencies_hz.size
+    om = 2 * np.pi * mm.frequencies_hz
+    c = np.diag(2 * zeta * om) + 0.5 * (mm.damping + mm.damping.T)
+    k = np.diag(om**2)
+    a_mat = np.block([[np.zeros((n, n)), np.eye(n)], [-k, -c]])
+    b_mat = np.concatenate([np.zeros(n), -mm.participation])[:, None]
+    # outputs: eta, then r z'' + S eta'' with eta'' = -K eta - C eta' - Gamma z''
+    c_out = np.vstack([np.hstack([np.eye(n), np.zeros((n, n))]), shapes @ np.hstack([-k, -c])])
+    d_out = np.concatenate([np.zeros(n), r_m - shapes @ mm.participation])[:, None]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SampleRateWarning)  # checked by the caller, once
+        res = simulate_lti(a_mat, b_mat, c_out, d_out, a[None, :], fs_hz=fs)
+    return np.ascontiguousarray(res.outputs[n:]), np.ascontiguousarray(res.outputs[:n])

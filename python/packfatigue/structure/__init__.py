@@ -11,7 +11,7 @@ out (`read_bdf`, `write_bdf`).
 
 from __future__ import annotations
 
-from .examples import BATTERY_MEASURING_NODES, example_battery, example_vehicle
+from .examples import BATTERY_MEASURING_NODES, example_battery, example_fixture, example_vehicle
 from .model import Material, Model, Section
 from .nastran import NastranWarning, read_bdf
 from .nastran_write import write_bdf
@@ -22,6 +22,7 @@ __all__ = [
     "Material",
     "example_battery",
     "example_vehicle",
+    "example_fixture",
     "BATTERY_MEASURING_NODES",
     "read_bdf",
     "write_bdf",

@@ -32,7 +32,7 @@ import numpy as np
 from ..reference import MEASURING_NODES
 from .model import Material, Model, Section
 
-__all__ = ["example_battery", "example_vehicle", "BATTERY_MEASURING_NODES", "BatteryParameters", "VehicleParameters"]
+__all__ = ["example_battery", "example_vehicle", "example_fixture", "BATTERY_MEASURING_NODES", "BatteryParameters", "VehicleParameters"]
 
 BATTERY_MEASURING_NODES = MEASURING_NODES
 
@@ -207,6 +207,67 @@ def example_battery(params: BatteryParameters | None = None) -> Model:
     m = Model(name="example battery")
     _add_battery(m, p)
     return m
+
+
+def example_fixture(battery: Model | None = None, *, height_m: float = 0.1,
+                    section: Section | None = None, material: Material | None = None,
+                    attachment_groups: tuple[str, ...] = ("shaker_side", "shaker_front", "shaker_rear"),
+                    first_id: int = 90_000_000) -> Model:
+    """A bracket fixture for the shaker: one vertical bracket (a beam) under
+    every attachment point of the pack, bolted to the table at its foot.
+
+    A stand-in for a real fixture (use its Nastran model when there is one):
+    it shows how much a fixture of finite stiffness changes what the pack
+    sees on the shaker (`packfatigue.Fixture.from_model`).
+
+    Parameters
+    ----------
+    battery : Model, optional
+        The pack whose attachment points the brackets hold; default
+        `example_battery`.
+    height_m : float, optional
+        Bracket height [m]; default 0.1.
+    section, material : Section, Material, optional
+        Default: a steel tube 30 mm x 3 mm (lateral stiffness 3 E I / h^3
+        = 1.6e7 N/m, axial E A / h = 5.3e8 N/m per bracket).
+    attachment_groups : tuple of str
+        The battery's node groups of attachment points.
+    first_id : int
+        IDs of the fixture's nodes and beams start here.
+
+    Returns
+    -------
+    Model
+        Node groups ``table`` (the bracket feet, bolted to the table) and
+        ``top`` (at the pack's attachment points).
+
+    Examples
+    --------
+    >>> from packfatigue.structure import example_fixture
+    >>> f = example_fixture()
+    >>> len(f.groups["table"]), len(f.groups["top"])
+    (26, 26)
+    """
+    if not (isinstance(height_m, (int, float)) and np.isfinite(height_m) and height_m > 0):
+        raise ValueError(f"height_m must be a number > 0 [m]; got {height_m!r}")
+    b = battery if battery is not None else example_battery()
+    missing = [g for g in attachment_groups if g not in b.groups]
+    if missing:
+        raise ValueError(f"the battery has no node group(s) {missing}; give attachment_groups")
+    sec = section or Section.tube(0.03, 0.003)
+    mat = material or Material.steel()
+    f = Model(name="example bracket fixture")
+    nodes = [int(n) for g in attachment_groups for n in b.groups[g]]
+    tops, feet = [], []
+    for k, p in enumerate(b.coordinates(nodes)):
+        top = f.add_node(first_id + 2 * k, *p)
+        foot = f.add_node(first_id + 2 * k + 1, p[0], p[1], p[2] - float(height_m))
+        f.add_beam(first_id + k, foot, top, section=sec, material=mat)
+        tops.append(top)
+        feet.append(foot)
+    f.groups["table"] = feet
+    f.groups["top"] = tops
+    return f
 
 
 # Keypoints of the body (left side, y > 0; mirrored to the right), x from the

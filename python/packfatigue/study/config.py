@@ -140,6 +140,12 @@ SHAKER: dict[str, Field] = {
     "simulated_s": Field("float", None, "s", 0.0, strict=True),
     "highpass_hz": Field("float", None, "Hz", 0.0),
     "attachment_nodes": Field("node_list", optional=True),  # default: [structure]'s
+    "fixture": Field("str", choices=("rigid", "springs", "model")),  # keys: study/fixtures.py
+    "fixture_stiffness_n_per_m": Field("support", optional=True),
+    "fixture_damping_n_s_per_m": Field("support", optional=True),
+    "fixture_model": Field("str", optional=True),
+    "fixture_model_units": Field("str", choices=tuple(UNIT_SYSTEMS), optional=True),
+    "fixture_table_nodes": Field("node_list", optional=True),
     "measured": Field("str", optional=True),
     "sample_interval_s": Field("float", unit="s", minimum=0.0, strict=True, optional=True),
     "unit": Field("str", "g", choices=("g", "m/s^2")),

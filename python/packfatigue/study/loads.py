@@ -71,6 +71,7 @@ class Load:
     source: str = "simulated"
     test: str = ""
     corners: dict[str, np.ndarray] | None = None
+    notes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not self.test:

@@ -28,6 +28,7 @@ from ..simulate.vehicle import Vehicle, default_vehicle
 from ..structure import example_battery, read_bdf
 from . import config as schema
 from .errors import StudyConfigError, StudyError
+from .fixtures import build_fixture
 from .measured import read_measured
 from .spec import StudyLike
 from .usage import repetitions_for_distance
@@ -56,6 +57,7 @@ class Prepared:
     attachments: list[list[int]]
     fs_hz: float
     shaker_durations_s: list[list[float]]  # per shaker test: each profile's duration [s]
+    fixtures: list[Any]         # per shaker test: its Fixture, or None (measured)
 
 
 def node_list(model: Any, spec: list[Any], what: str) -> tuple[list[int], list[str]]:
@@ -162,11 +164,14 @@ def prepare(study: StudyLike) -> Prepared:
         problems += [where(ts, "measuring_nodes") + b for b in bad]
     attachments: list[list[int]] = []
     profiles: list[Any] = []
+    fixtures: list[Any] = []
     for i, sh in enumerate(cfg["shakers"]):
         t = ("shakers", i)
         if "measured" in sh:
             attachments.append([])
             profiles.append(None)
+            fixtures.append(None)
+            problems += [where(t, "fixture") + b for b in build_fixture(sh, i, battery, [], src)[1]]
             continue
         own = lines.has(t, "attachment_nodes") if study.text else (
             sh["attachment_nodes"] != st.get("attachment_nodes"))
@@ -179,6 +184,9 @@ def prepare(study: StudyLike) -> Prepared:
         # [structure] attachment_nodes are shared by the tests: named once
         problems += [at + b for b in bad if at + b not in problems]
         attachments.append(att)
+        fx, bad = build_fixture(sh, i, battery, att, src)
+        problems += [where(t, "fixture") + b for b in bad]
+        fixtures.append(fx)
         try:
             seq = shaker_profiles(sh["profile"], sh["axis"])
         except (ValueError, FileNotFoundError) as exc:
@@ -244,7 +252,8 @@ def prepare(study: StudyLike) -> Prepared:
     if problems:
         raise StudyConfigError(problems)
     assert usage is not None
-    return Prepared(vehicle, battery, built, durations, usage, profiles, attachments, fs, shaker_s)
+    return Prepared(vehicle, battery, built, durations, usage, profiles, attachments, fs, shaker_s,
+                    fixtures)
 
 
 def shaker_profiles(spec: str | list[str], axis: str = "z") -> list[PsdProfile]:

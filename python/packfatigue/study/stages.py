@@ -14,6 +14,7 @@ one per profile).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,6 +24,7 @@ from ..excitation.displacement import displacement_drive
 from ..excitation.synthesis import synthesize
 from ..modes.solve import modes as solve
 from ..simulate import shaker, vehicle
+from ..simulate.rates import SampleRateWarning
 from .errors import StudyConfigError
 from .loads import Load
 from .measured import read_measured
@@ -116,10 +118,24 @@ def _simulated_shaker(study: StudyLike, prep: Prepared, modes: StudyModes, i: in
     # transient.
     drive = displacement_drive(np.concatenate([drive_g, drive_g]), fs,
                                highpass_hz=float(sh["highpass_hz"]), unit="g")
-    res = shaker.simulate(modes.battery_sim, drive, fs_hz=fs,
-                          attachment_nodes=prep.attachments[i], measuring_nodes=list(nodes),
-                          f_max_hz=float(study.config["modes"]["f_max_hz"]),
-                          damping=float(study.config["modes"]["damping_ratio"]))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SampleRateWarning)
+        res = shaker.simulate(modes.battery_sim, drive, fs_hz=fs,
+                              attachment_nodes=prep.attachments[i], measuring_nodes=list(nodes),
+                              fixture=prep.fixtures[i],
+                              f_max_hz=float(study.config["modes"]["f_max_hz"]),
+                              damping=float(study.config["modes"]["damping_ratio"]))
+    notes = []
+    for w in caught:
+        if not issubclass(w.category, SampleRateWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            continue
+        top = float(np.max(res.system_frequencies_hz)) if res.system_frequencies_hz is not None else 0.0
+        notes.append(
+            f"shaker test {sh['name']!r}: the pack on its fixture has modes up to {top:.0f} Hz, "
+            f"above fs_hz / 2 = {fs / 2:g} Hz; the drive has no content there (profile up to "
+            f"{profile.f_max_hz:g} Hz), so they follow the table quasi-statically, stepped exactly; "
+            "raise [simulation] fs_hz to see them resolved in time")
     acc = np.ascontiguousarray(res.outputs[:, n:], dtype=np.float64)
     q = np.ascontiguousarray(res.modal[:, n:])
     return Load(name=name, kind="shaker", acceleration_m_per_s2=acc, fs_hz=fs,
@@ -128,7 +144,7 @@ def _simulated_shaker(study: StudyLike, prep: Prepared, modes: StudyModes, i: in
                 mode_frequencies_hz=np.asarray(res.frequencies_hz),
                 excitation={"drive_m_per_s2": drive.acceleration_m_per_s2[n:], "profile": profile,
                             "displacement_m": drive.displacement_m[n:]},
-                test=sh["name"])
+                test=sh["name"], notes=tuple(notes))
 
 
 def _corners(res: Any) -> dict[str, np.ndarray] | None:

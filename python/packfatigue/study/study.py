@@ -196,4 +196,4 @@ class Study:
             tables = build_tables(self, prep, modes, loads, bar)
         return StudyResult(study=self, tables=tables, loads=loads, timings=timer.timings,
                            fs_hz=prep.fs_hz, mode_sets=modes,
-                           progress=bool(progress), caveats=caveats(self, prep))
+                           progress=bool(progress), caveats=caveats(self, prep, loads))

@@ -175,18 +175,24 @@ def build_verdict(loads: Sequence[Load], tables: dict[str, pl.DataFrame], config
     return Verdict(table=table, road_shares=shares, caveats=notes)
 
 
-def caveats(study: StudyLike, prep: Prepared) -> list[str]:
+def caveats(study: StudyLike, prep: Prepared, loads: Sequence[Any] = ()) -> list[str]:
     """The modelling choices a study's numbers rest on, in words, for the
-    report next to the verdict."""
+    report next to the verdict (with the notes the simulations of ``loads``
+    left)."""
     out: list[str] = []
     cfg = study.config
-    rigid, stand_in, vertical = [], [], []
+    rigid, held, stand_in, vertical = [], [], [], []
+    fixtures = prep.fixtures
     for i, (sh, prof) in enumerate(zip(cfg["shakers"], prep.profiles)):
         name = sh["name"]
         if "measured" in sh:
             out.append(f"shaker test {name!r}: measured accelerations from {sh['measured']}")
             continue
-        rigid.append(f"{name!r} ({len(prep.attachments[i])} points)")
+        fx = fixtures[i]
+        if fx is None or fx.kind == "rigid":
+            rigid.append(f"{name!r} ({len(prep.attachments[i])} points)")
+        else:
+            held.append(f"shaker test {name!r}: {fx.describe(len(prep.attachments[i]))}")
         vertical.append(repr(name))
         for p in prof or []:  # the profiles the test runs in sequence
             if str(p.meta.get("confidence", "")).startswith("representative"):
@@ -194,7 +200,11 @@ def caveats(study: StudyLike, prep: Prepared) -> list[str]:
     if rigid:
         out.append("shaker: the battery is bolted to a rigid fixture in " + ", ".join(rigid)
                    + ": every attachment point follows the table exactly and the fixture's "
-                   "own stiffness is not modelled")
+                   "own stiffness is not modelled ([[shakers]] fixture = \"springs\" or "
+                   "\"model\" gives it one)")
+    out += held
+    for ld in loads:
+        out += [n for n in getattr(ld, "notes", ()) if n not in out]
     if stand_in:
         out.append("shaker: the profiles " + ", ".join(stand_in) + " are stand-ins, not the "
                    "standards' tables (load a licensed table with packfatigue.standards.load)")
