@@ -34,6 +34,7 @@ from ..excitation import roads as _roads
 from ..excitation import standards
 from ..structure.nastran import UNIT_SYSTEMS
 from .errors import StudyConfigError
+from .keylines import KeyLines
 
 #: The default study, as ``packfatigue init`` writes it (commented TOML).
 DEFAULT_TOML: str = (resources.files("packfatigue") / "data" / "default_study.toml").read_text(
@@ -82,6 +83,9 @@ SECTIONS: dict[str, dict[str, Field]] = {
     },
     "vehicle": {
         "corner_model": Field("str", choices=("nonlinear", "linear")),
+        **{k: Field("float", None, u, 0.0, strict=k != "cam_base_m") for k, u in (
+            ("tyre_radius_m", "m"), ("cam_length_ratio", "-"), ("cam_height_ratio", "-"),
+            ("cam_order", "-"), ("cam_base_m", "m"))},  # the tandem cam (simulate/enveloping.py)
     },
     "simulation": {
         "fs_hz": Field("float", None, "Hz", 0.0),
@@ -113,6 +117,7 @@ ROAD_COMMON: dict[str, Field] = {
     "length_m": Field("float", unit="m", minimum=0.0, strict=True),
     "proving_ground_km": Field("float", unit="km", minimum=0.0, optional=True),
     "share_percent": Field("float", unit="%", minimum=0.0, optional=True),
+    "tyre": Field("str", choices=("point", "tandem-cam"), optional=True),  # default: by type
 }
 
 #: The road constructor of each type; its keyword parameters (but length_m
@@ -179,55 +184,6 @@ for _sec, _schema in SECTIONS.items():
     _defaults_from_toml(_schema, DEFAULTS[_sec], f"[{_sec}]")
 _shaker_defaults = {k: v for k, v in DEFAULTS["shakers"][0].items() if k != "name"}
 _defaults_from_toml(SHAKER, _shaker_defaults, "[[shakers]]")
-
-
-# ------------------------------------------------------------ line finder
-_HEADER = re.compile(r"^\s*(\[\[?)\s*([A-Za-z0-9_.\-\"' ]+?)\s*\]\]?\s*(#.*)?$")
-_KEY = re.compile(r"^\s*([A-Za-z0-9_\-]+|\"[^\"]*\"|'[^']*')\s*=")
-
-
-class KeyLines:
-    """Where each key of a TOML text is: ``line(table, key)`` with table a
-    tuple such as ``()``, ``("damage",)`` or ``("roads", 2)``."""
-
-    def __init__(self, text: str | None):
-        self._lines: dict[tuple[tuple[Any, ...], str | None], int] = {}
-        if not text:
-            return
-        table: tuple[Any, ...] = ()
-        counts: dict[str, int] = {}
-        in_multiline = False
-        for no, raw in enumerate(text.splitlines(), start=1):
-            if raw.count('"""') % 2 == 1 or raw.count("'''") % 2 == 1:
-                in_multiline = not in_multiline
-                if not in_multiline:
-                    continue
-            if in_multiline:
-                continue
-            m = _HEADER.match(raw)
-            if m and not _KEY.match(raw):
-                name = m.group(2).strip().strip("\"'")
-                if m.group(1) == "[[":
-                    k = counts.get(name, 0)
-                    counts[name] = k + 1
-                    table = (name, k)
-                else:
-                    table = tuple(name.split("."))
-                self._lines.setdefault((table, None), no)
-                continue
-            m = _KEY.match(raw)
-            if m:
-                self._lines.setdefault((table, m.group(1).strip("\"'")), no)
-
-    def has(self, table: tuple[Any, ...], key: str) -> bool:
-        """Whether the text gives ``key`` in ``table``."""
-        return (table, key) in self._lines
-
-    def line(self, table: tuple[Any, ...], key: str | None = None) -> int | None:
-        got = self._lines.get((table, key))
-        if got is None and key is not None:
-            got = self._lines.get((table, None))
-        return got
 
 
 # ---------------------------------------------------------------- checks

@@ -24,6 +24,7 @@ from ..excitation.displacement import displacement_drive
 from ..excitation.synthesis import synthesize
 from ..modes.solve import modes as solve
 from ..simulate import shaker, vehicle
+from ..simulate.enveloping import TandemCam
 from ..simulate.rates import SampleRateWarning
 from .errors import StudyConfigError
 from .loads import Load
@@ -32,7 +33,8 @@ from .prepare import Prepared, output_stride, stage_rng
 from .spec import StudyLike
 from .usage import shaker_repetitions
 
-__all__ = ["StudyModes", "solve_modes", "drive_rng", "shaker_loads", "road_load"]
+__all__ = ["StudyModes", "solve_modes", "drive_rng", "shaker_loads", "road_load", "road_tyre",
+           "ENVELOPING_ROADS"]
 
 
 @dataclass
@@ -159,6 +161,30 @@ def _corners(res: Any) -> dict[str, np.ndarray] | None:
             if res.stop_contact_fraction is not None else np.full(f.shape[0], np.nan)}
 
 
+#: Road types on which the tyre envelops by default (short obstacles).
+ENVELOPING_ROADS = ("pothole", "belgian_block")
+
+
+def road_tyre(config: dict[str, Any], r: dict[str, Any]) -> TandemCam | None:
+    """The tyre a road is driven with: the tandem cam of ``[vehicle]`` or
+    None (point contact); a road's ``tyre`` key, else the cam on the road
+    types of `ENVELOPING_ROADS`.
+
+    >>> import packfatigue as pf
+    >>> from packfatigue.study.stages import road_tyre
+    >>> cfg = pf.Study.default().config
+    >>> [type(road_tyre(cfg, r)).__name__ for r in cfg["roads"]]
+    ['TandemCam', 'NoneType', 'NoneType', 'NoneType', 'TandemCam']
+    """
+    kind = r.get("tyre") or ("tandem-cam" if r["type"] in ENVELOPING_ROADS else "point")
+    if kind == "point":
+        return None
+    v = config["vehicle"]
+    return TandemCam(radius_m=float(v["tyre_radius_m"]), length_ratio=float(v["cam_length_ratio"]),
+                     height_ratio=float(v["cam_height_ratio"]), order=float(v["cam_order"]),
+                     base_m=float(v["cam_base_m"]))
+
+
 def road_load(study: StudyLike, prep: Prepared, modes: StudyModes, i: int, r: dict[str, Any]) -> Load:
     fs = prep.fs_hz
     road = prep.roads[i]
@@ -169,7 +195,8 @@ def road_load(study: StudyLike, prep: Prepared, modes: StudyModes, i: int, r: di
             f_max_hz=float(m["f_max_hz"]), drop_modes=list(m["drop_vehicle"]),
             damping=float(m["damping_ratio"]))
     res = vehicle.simulate(prep.vehicle, road, speed_kmh=float(r["speed_kmh"]),
-                           duration_s=prep.durations_s[i], fs_hz=fs, system=modes.system)
+                           duration_s=prep.durations_s[i], fs_hz=fs, system=modes.system,
+                           tyre_cam=road_tyre(study.config, r))
     x = np.linspace(0.0, float(r["length_m"]), 4000)
     z = np.vstack([road.elevation(x, "left"), road.elevation(x, "right")])
     k = output_stride(study, fs)  # opt-in: the reference's output step, samples kept

@@ -35,6 +35,7 @@ import polars as pl
 from ..fatigue import pseudo_damage
 from .loads import Load
 from .spec import StudyLike
+from .stages import road_tyre
 
 if TYPE_CHECKING:  # pragma: no cover
     from .prepare import Prepared
@@ -223,9 +224,17 @@ def caveats(study: StudyLike, prep: Prepared, loads: Sequence[Any] = ()) -> list
                    "(washboard, potholes) are the least trustworthy")
     else:
         out.append("vehicle: nonlinear corners (a tyre that cannot pull, static preloads under "
-                   "gravity, bump and rebound stops) with a point-contact tyre (no enveloping "
-                   "of short obstacles), vertical forces only (no lateral tyre forces, no "
-                   "suspension kinematics)")
+                   "gravity, bump and rebound stops), vertical forces only (no lateral tyre "
+                   "forces, no suspension kinematics)")
+    cams = [r["name"] for r in cfg["roads"] if road_tyre(cfg, r) is not None]
+    points = [r["name"] for r in cfg["roads"] if road_tyre(cfg, r) is None]
+    if cams:
+        out.append("tyre: enveloping by the tandem elliptical cam on " + ", ".join(cams)
+                   + " (MF-Swift's generic cam parameters in [vehicle], not fitted to a tyre; "
+                   "a cleat test of the real tyre would fit them)")
+    if points:
+        out.append("tyre: point contact on " + ", ".join(points) + " (no enveloping; fine "
+                   "where the road's wavelengths are long against the 0.25 m contact patch)")
     out.append("roads: the parameters beyond the reference's table (pothole depth and shape, "
                "block sizes, joint depths, road class) are packfatigue's choices, not sourced "
                "values; the damage depends strongly on them")
