@@ -1,6 +1,8 @@
 import os
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+# reports drawn in this process only (the plot worker has its own tests)
+os.environ.setdefault("PACKFATIGUE_PLOT_WORKERS", "0")
 
 from hypothesis import HealthCheck, settings  # noqa: E402
 

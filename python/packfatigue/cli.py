@@ -138,8 +138,10 @@ def _side_by_side(table) -> str:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .study import Study, StudyError
+    from .study import Study, StudyError, plot_worker
 
+    if not args.no_report:
+        plot_worker.prestart()  # its imports overlap the simulations
     try:
         if args.study:
             study = Study.from_toml(args.study)
@@ -152,6 +154,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except (StudyError, FileExistsError) as exc:
         print(f"packfatigue: error: {exc}", file=sys.stderr)
         return 2
+    finally:
+        plot_worker.discard()
     print(result.summary())
     if args.reference:
         from .study.reference_study import NOTES, compare

@@ -15,10 +15,11 @@ g^2/Hz (the units of test standards); the tables stay SI.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import polars as pl
@@ -28,7 +29,7 @@ from ..signals import stats
 from ..units import G
 from .spec import ResultLike
 
-__all__ = ["PLOTS", "plan", "plot_names", "draw_all"]
+__all__ = ["PLOTS", "PlotSource", "plan", "plot_names", "drawing_order"]
 
 #: Plot file names (without node suffix) and what they show.
 PLOTS: dict[str, str] = {
@@ -45,13 +46,70 @@ PLOTS: dict[str, str] = {
 PSD_DECADES = 6.0
 
 
+class PlotSource(Protocol):
+    """What the drawing reads: the study's configuration, the loads, the tables."""
+
+    @property
+    def study(self) -> Any: ...
+    @property
+    def loads(self) -> list[Any]: ...
+    @property
+    def tables(self) -> dict[str, pl.DataFrame]: ...
+
+
+@dataclass(frozen=True)
+class _LightStudy:
+    config: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class _Light:
+    """A result as the drawing needs it, small enough to hand to the plot
+    worker: the loads without their time histories (the PSDs and rainflow
+    matrices are computed before), their modal coordinates as one column of
+    RMS values (whose RMS is itself)."""
+
+    study: _LightStudy
+    loads: list[Any]
+    tables: dict[str, pl.DataFrame]
+
+
+def _light(res: ResultLike) -> _Light:
+    loads = []
+    for ld in res.loads:
+        q = None if ld.modal is None else np.asarray(ld.modal)
+        rms = None if q is None else (np.sqrt(np.mean(q * q, axis=1))[:, None] if q.size
+                                      else np.zeros((q.shape[0], 0)))
+        loads.append(replace(ld, acceleration_m_per_s2=np.zeros((len(ld.nodes), 0)), modal=rms))
+    return _Light(_LightStudy(res.study.config), loads, dict(res.tables))
+
+
 def _figure(w: float = 8.0, h: float = 4.5) -> Any:
     from matplotlib.figure import Figure
 
     # no layout engine: a fixed layout draws several times faster
     fig = Figure(figsize=(w, h), dpi=90)
-    fig.subplots_adjust(left=0.09, right=0.97, bottom=0.11, top=0.9, wspace=0.45, hspace=0.75)
+    fig.subplots_adjust(left=0.11, right=0.97, bottom=0.11, top=0.9, wspace=0.45, hspace=0.75)
     return fig
+
+
+def _title(ax: Any, text: str, **kw: Any) -> None:
+    # a title at a given height: matplotlib then skips placing it above the
+    # tick labels, which measured every tick label's box (a third of the time)
+    ax.set_title(text, y=1.0, **kw)
+
+
+def _log_ticks(ax: Any, which: str = "xy") -> None:
+    """Ticks of a log axis: labels at the decades in plain text (no mathtext
+    to typeset) and minor ticks at 2 and 5 only (each tick is several
+    artists: the default eight per decade took most of the drawing time)."""
+    from matplotlib.ticker import LogFormatter, LogLocator, NullFormatter
+
+    for axis in ([ax.xaxis] if "x" in which else []) + ([ax.yaxis] if "y" in which else []):
+        axis.set_major_locator(LogLocator(base=10.0, numticks=8))
+        axis.set_major_formatter(LogFormatter(base=10.0, labelOnlyBase=True))
+        axis.set_minor_locator(LogLocator(base=10.0, subs=(2.0, 5.0), numticks=8))
+        axis.set_minor_formatter(NullFormatter())
 
 
 def _save(fig: Any, path: Path) -> None:
@@ -67,13 +125,17 @@ def _colors(n: int) -> list[Any]:
 
 
 # ------------------------------------------------------------ the numbers
-def _psds(res: ResultLike, j: int) -> list[tuple[np.ndarray, np.ndarray]]:
-    reso = float(res.study.config["report"]["psd_resolution_hz"])
+def _signals(res: ResultLike, j: int) -> list[tuple[np.ndarray, float]]:
+    """Every load's vertical acceleration at node ``j`` [g], with its rate."""
+    return [(np.ascontiguousarray(ld.acceleration_m_per_s2[j] / G), float(ld.fs_hz))
+            for ld in res.loads]
+
+
+def _psds(signals: list[tuple[np.ndarray, float]], reso: float) -> list[tuple[np.ndarray, np.ndarray]]:
     out = []
-    for ld in res.loads:
-        x = ld.acceleration_m_per_s2[j] / G
-        seg = max(8, min(x.size, int(round(ld.fs_hz / reso))))
-        out.append(stats.welch_psd(x, ld.fs_hz, nperseg=seg))
+    for x, fs in signals:
+        seg = max(8, min(x.size, int(round(fs / reso))))
+        out.append(stats.welch_psd(x, fs, nperseg=seg))
     return out
 
 
@@ -94,8 +156,9 @@ def _rainflow_matrices(res: ResultLike, j: int) -> tuple[list[np.ndarray], np.nd
 
 
 # ------------------------------------------------------------------ plots
-def _psd_node(res: ResultLike, j: int, psds: list[tuple[np.ndarray, np.ndarray]],
+def _psd_node(res: PlotSource, j: int, signals: list[tuple[np.ndarray, float]],
               path: Path) -> None:
+    psds = _psds(signals, float(res.study.config["report"]["psd_resolution_hz"]))
     fig = _figure()
     ax = fig.add_subplot()
     top = 0.0
@@ -112,18 +175,20 @@ def _psd_node(res: ResultLike, j: int, psds: list[tuple[np.ndarray, np.ndarray]]
     ax.set_xlim(1.0, None)
     if top > 0:
         ax.set_ylim(top * 10.0**-PSD_DECADES, top * 3.0)
+    _log_ticks(ax)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("PSD [g^2/Hz]")
-    ax.set_title(f"node {res.loads[0].nodes[j]}: vertical acceleration PSD of every load "
+    _title(ax, f"node {res.loads[0].nodes[j]}: vertical acceleration PSD of every load "
                  f"({PSD_DECADES:g} decades shown)", fontsize=10)
     ax.grid(True, which="both", lw=0.3)
     ax.legend(fontsize=7, ncol=2)
     _save(fig, path)
 
 
-def _rainflow_node(res: ResultLike, j: int,
+def _rainflow_node(res: PlotSource, j: int,
                    data: tuple[list[np.ndarray], np.ndarray, np.ndarray], path: Path) -> None:
     from matplotlib.colors import LogNorm
+    from matplotlib.ticker import MaxNLocator
 
     counts, er, em = data
     n = len(res.loads)
@@ -136,32 +201,42 @@ def _rainflow_node(res: ResultLike, j: int,
     vmin = min((float(p.min()) for p in pos if p.size), default=0.5)
     norm = LogNorm(vmin=min(vmin, vmax / 10.0), vmax=max(vmax, 1.0))
     im = None
-    first = None
     for k, (ld, c) in enumerate(zip(res.loads, counts)):
-        # shared axes: the tick labels (most of the drawing time) only on the outer ones
-        ax = fig.add_subplot(rows, cols, k + 1, sharex=first, sharey=first)
-        first = first or ax
+        ax = fig.add_subplot(rows, cols, k + 1)
         im = ax.imshow(np.where(c > 0, c, np.nan), origin="lower", aspect="auto", norm=norm,
                        cmap="viridis", interpolation="nearest",
                        extent=(em[0], em[-1], er[0], er[-1]))
-        ax.set_title(ld.name, fontsize=8)
-        ax.locator_params(nbins=3)
-        ax.tick_params(labelsize=6, labelleft=k % cols == 0, labelbottom=k >= n - cols)
-        if k % cols == 0:
+        _title(ax, ld.name, fontsize=8)
+        # every panel has the same axes: ticks (most of the drawing time, each
+        # one several artists) only on the outer ones
+        left, bottom = k % cols == 0, k >= n - cols
+        for axis, outer in ((ax.xaxis, bottom), (ax.yaxis, left)):
+            if outer:
+                axis.set_major_locator(MaxNLocator(nbins=3))
+            else:
+                axis.set_ticks([])
+        ax.tick_params(labelsize=6)
+        if left:
             ax.set_ylabel("range [g]", fontsize=7)
-        if k >= n - cols:
+        if bottom:
             ax.set_xlabel("mean [g]", fontsize=7)
     if im is not None:
+        from matplotlib.ticker import LogFormatter, LogLocator
+
         cax = fig.add_axes((0.9, 0.15, 0.015, 0.65))
-        fig.colorbar(im, cax=cax).ax.tick_params(labelsize=6)
-        cax.set_title("cycles", fontsize=7)
+        cb = fig.colorbar(im, cax=cax)
+        cb.locator = LogLocator(base=10.0, numticks=8)
+        cb.formatter = LogFormatter(base=10.0, labelOnlyBase=True)
+        cb.minorticks_off()
+        cb.ax.tick_params(labelsize=6)
+        _title(cax, "cycles", fontsize=7)
     km = float(res.study.config["usage"]["target_km"])
     fig.suptitle(f"node {res.loads[0].nodes[j]}: rainflow matrices, cycles for {km:,.0f} km "
-                 "(one scale)", fontsize=10)
+                 "(one colour scale, the same axes in every panel)", fontsize=10)
     _save(fig, path)
 
 
-def _participation(res: ResultLike, path: Path) -> None:
+def _participation(res: PlotSource, path: Path) -> None:
     loads = [ld for ld in res.loads if ld.modal is not None]
     fig = _figure(9.0, 1.2 + 0.45 * max(1, len(loads)))
     fig.subplots_adjust(left=0.22, right=0.9, bottom=0.25, top=0.8)
@@ -197,11 +272,11 @@ def _participation(res: ResultLike, path: Path) -> None:
     if notes:
         title += (f"\nno mode participates in the {len(notes)} shaker load(s): the battery is "
                   "tied to a rigid table and moves with it as a rigid body")
-    ax.set_title(title, fontsize=8)
+    _title(ax, title, fontsize=8)
     _save(fig, path)
 
 
-def _damage(res: ResultLike, path: Path) -> None:
+def _damage(res: PlotSource, path: Path) -> None:
     t = res.tables["loads"]
     nodes = t["node"].unique(maintain_order=True).to_list()
     loads = t["load"].unique(maintain_order=True).to_list()
@@ -229,6 +304,7 @@ def _damage(res: ResultLike, path: Path) -> None:
     top = max(float(np.max(v)) for _, v in series)
     if top > 0:
         ax.set_ylim(top * 1e-7, top * 5)  # loads 7 decades below the largest are noise
+    _log_ticks(ax, "y")
     ax.set_xticks(x)
     ax.set_xticklabels([str(n) for n in nodes])
     ax.set_xlabel("node")
@@ -236,7 +312,7 @@ def _damage(res: ResultLike, path: Path) -> None:
     unit = res.study.config["damage"]["unit"]
     ax.set_ylabel(f"pseudo-damage [({unit})^{beta:g}]")
     km = res.study.config["usage"]["target_km"]
-    ax.set_title(f"pseudo-damage per load and node for {km:,.0f} km", pad=48)
+    _title(ax, f"pseudo-damage per load and node for {km:,.0f} km", pad=48)
     ax.grid(True, axis="y", which="both", lw=0.3)
     ax.legend(fontsize=7, ncol=min(6, max(4, (len(series) + 1) // 2)), loc="lower center",
               bbox_to_anchor=(0.5, 1.06))
@@ -244,7 +320,7 @@ def _damage(res: ResultLike, path: Path) -> None:
     _save(fig, path)
 
 
-def _roads(res: ResultLike, path: Path) -> None:
+def _roads(res: PlotSource, path: Path) -> None:
     loads = [ld for ld in res.loads if ld.kind == "road" and "x_m" in ld.excitation]
     n = max(1, len(loads))
     fig = _figure(8.0, 1.8 * n)
@@ -254,7 +330,7 @@ def _roads(res: ResultLike, path: Path) -> None:
         ax.plot(x, 1e3 * z[0], lw=0.7, label="left track")
         ax.plot(x, 1e3 * z[1], lw=0.7, alpha=0.8, label="right track")
         ax.set_ylabel("height [mm]", fontsize=7)
-        ax.set_title(ld.name, fontsize=8)
+        _title(ax, ld.name, fontsize=8)
         ax.tick_params(labelsize=6)
         if k == 0:
             ax.legend(fontsize=6, loc="upper right")
@@ -263,7 +339,7 @@ def _roads(res: ResultLike, path: Path) -> None:
     _save(fig, path)
 
 
-def _shaker_drive(res: ResultLike, path: Path) -> None:
+def _shaker_drive(res: PlotSource, path: Path) -> None:
     loads = [ld for ld in res.loads if ld.kind == "shaker" and "drive_m_per_s2" in ld.excitation]
     n = max(1, len(loads))
     fig = _figure(9.0, 2.8 * n)
@@ -275,7 +351,7 @@ def _shaker_drive(res: ResultLike, path: Path) -> None:
         ax.plot(t[m], a[m], lw=0.5)
         ax.set_xlabel("time [s]", fontsize=7)
         ax.set_ylabel("table acceleration [g]", fontsize=7)
-        ax.set_title(f"{ld.name}: drive, first second", fontsize=8)
+        _title(ax, f"{ld.name}: drive, first second", fontsize=8)
         ax.tick_params(labelsize=6)
         ax2 = fig.add_subplot(n, 2, 2 * k + 2)
         f, p = stats.welch_psd(a, ld.fs_hz, resolution_hz=1.0)
@@ -284,9 +360,10 @@ def _shaker_drive(res: ResultLike, path: Path) -> None:
         ax2.loglog(prof.freq_hz, prof.psd, "k--", lw=1.2, label=f"profile {prof.name}")
         ax2.set_xlim(1.0, ld.fs_hz / 2)
         ax2.set_ylim(float(np.max(prof.psd)) * 1e-4, float(np.max(prof.psd)) * 5)
+        _log_ticks(ax2)
         ax2.set_xlabel("frequency [Hz]", fontsize=7)
         ax2.set_ylabel("PSD [g^2/Hz]", fontsize=7)
-        ax2.set_title(f"{ld.name}: drive PSD against the profile", fontsize=8)
+        _title(ax2, f"{ld.name}: drive PSD against the profile", fontsize=8)
         ax2.tick_params(labelsize=6)
         ax2.legend(fontsize=6)
         ax2.grid(True, which="both", lw=0.3)
@@ -303,29 +380,36 @@ def plan(res: ResultLike, *, with_data: bool = True) -> list[tuple[str, str, Cal
     ``with_data`` the numbers behind them are computed here, now."""
     out: list[tuple[str, str, Callable[[Path], None]]] = []
     nodes = res.loads[0].nodes
+    signals = [_signals(res, j) if with_data else [] for j in range(len(nodes))]
+    flows = [_rainflow_matrices(res, j) if with_data else ([], np.zeros(0), np.zeros(0))
+             for j in range(len(nodes))]
+    light = _light(res) if with_data else res
     for j, node in enumerate(nodes):
-        psds = _psds(res, j) if with_data else []
         out.append((f"psd_{node}.png", f"node {node}: PSD of every load",
-                    partial(_psd_node, res, j, psds)))
+                    partial(_psd_node, light, j, signals[j])))
     for j, node in enumerate(nodes):
-        data = _rainflow_matrices(res, j) if with_data else ([], np.zeros(0), np.zeros(0))
         out.append((f"rainflow_{node}.png",
                     f"node {node}: rainflow matrices for the target distance, one colour scale",
-                    partial(_rainflow_node, res, j, data)))
-    out.append(("participation.png", PLOTS["participation.png"], partial(_participation, res)))
-    out.append(("damage.png", PLOTS["damage.png"], partial(_damage, res)))
-    out.append(("roads.png", PLOTS["roads.png"], partial(_roads, res)))
-    out.append(("shaker_drive.png", PLOTS["shaker_drive.png"], partial(_shaker_drive, res)))
+                    partial(_rainflow_node, light, j, flows[j])))
+    out.append(("participation.png", PLOTS["participation.png"], partial(_participation, light)))
+    out.append(("damage.png", PLOTS["damage.png"], partial(_damage, light)))
+    out.append(("roads.png", PLOTS["roads.png"], partial(_roads, light)))
+    out.append(("shaker_drive.png", PLOTS["shaker_drive.png"], partial(_shaker_drive, light)))
     return out
+
+
+#: Plots whose drawing needs scipy.signal (the Welch PSDs): drawn last, so
+#: the main process, which takes the plots from the front, rarely imports it
+#: (the plot worker has, while warming up).
+_WELCH = ("psd_", "shaker_drive")
+
+
+def drawing_order(jobs: list[tuple[str, str, Callable[[Path], None]]]
+                  ) -> list[tuple[str, str, Callable[[Path], None]]]:
+    """The jobs in the order to draw them (the report keeps the plan's)."""
+    return sorted(jobs, key=lambda job: job[0].startswith(_WELCH))
 
 
 def plot_names(res: ResultLike) -> list[str]:
     """The PNG files a report of ``res`` holds."""
     return [name for name, _, _ in plan(res, with_data=False)]
-
-
-def draw_all(jobs: list[tuple[str, str, Callable[[Path], None]]], pdir: Path,
-             progress: Callable[[list[Any], str], Iterator[Any]]) -> None:
-    """Draw every job into ``pdir``, with a progress bar."""
-    for name, _, draw in progress(jobs, "plots"):
-        draw(pdir / name)

@@ -19,7 +19,8 @@ import numpy as np
 import polars as pl
 
 from .._version import __version__
-from .plots import PLOTS, draw_all, plan, plot_names
+from .plot_worker import draw_shared
+from .plots import PLOTS, drawing_order, plan, plot_names
 from .progress import Progress
 from .reference_study import NOTES, compare, is_comparable
 from .spec import ResultLike
@@ -135,7 +136,8 @@ def write_report(res: ResultLike, out: Path) -> Path:
     pdir = out / "plots"
     pdir.mkdir(exist_ok=True)
     jobs = plan(res)
-    draw_all(jobs, pdir, Progress(res.progress).iter)
+    # shared with a second process where the machine has the cores (plot_worker)
+    draw_shared(drawing_order(jobs), pdir, Progress(res.progress).iter)
     figs = [(name, caption) for name, caption, _ in jobs]
     cfg = res.study.config
     parts = [f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"

@@ -1,0 +1,80 @@
+"""The plot worker: a report drawn by two processes is the same, byte for
+byte, as one drawn by one; a worker that fails, or claims a plot and dies,
+costs time but no plot; the switch."""
+
+import hashlib
+import sys
+
+import pytest
+
+from packfatigue.study import Study, plot_worker
+
+SMALL = """\
+seed = 4
+[modes]
+f_max_hz = 60.0
+[simulation]
+fs_hz = 800.0
+[report]
+psd_resolution_hz = 4.0
+rainflow_bins = 8
+[[roads]]
+name = "washboard"
+type = "washboard"
+speed_kmh = 40.0
+length_m = 11.1
+proving_ground_km = 1.0
+[[shakers]]
+name = "iso"
+profile = "iso12405-1-like"
+duration_per_axis_h = 21.0
+simulated_s = 1.0
+"""
+
+
+@pytest.fixture(scope="module")
+def result():
+    return Study.from_text(SMALL).run()
+
+
+def _digests(d):
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted((d / "plots").iterdir())}
+
+
+@pytest.fixture(scope="module")
+def serial(result, tmp_path_factory):
+    d = result.write(tmp_path_factory.mktemp("serial") / "out")
+    return _digests(d)
+
+
+def test_two_processes_draw_the_same_report(result, serial, tmp_path, monkeypatch):
+    monkeypatch.setenv(plot_worker.ENV, "1")
+    d = result.write(tmp_path / "out")
+    assert _digests(d) == serial
+    assert len(serial) >= 8
+    assert not list((d / "plots").glob(".claim-*"))  # no marker left behind
+
+
+@pytest.mark.parametrize("command", [
+    ["false"],  # never starts reading
+    [sys.executable, "-c", "import sys; sys.stdin.buffer.read(); sys.exit(3)"],  # reads, then fails
+    # claims the last plot and dies without drawing it
+    [sys.executable, "-c", "import os, pickle, sys; jobs, pdir = pickle.loads(sys.stdin.buffer.read()); "
+     "os.close(os.open(pdir / ('.claim-' + jobs[-1][0]), os.O_CREAT | os.O_EXCL | os.O_WRONLY)); "
+     "sys.exit(1)"],
+])
+def test_a_failing_worker_loses_no_plot(result, serial, tmp_path, monkeypatch, command):
+    monkeypatch.setenv(plot_worker.ENV, "1")
+    monkeypatch.setattr(plot_worker, "COMMAND", command)
+    d = result.write(tmp_path / "out")
+    assert _digests(d) == serial
+
+
+def test_the_switch():
+    assert plot_worker.workers_wanted({plot_worker.ENV: "0"}) == 0
+    assert plot_worker.workers_wanted({plot_worker.ENV: "2"}) == 1
+    assert plot_worker.workers_wanted({plot_worker.ENV: "many"}) == 0
+    # prestarted and never used: stopped cleanly
+    plot_worker.prestart()
+    plot_worker.discard()
+    assert plot_worker._SHARED is None
