@@ -209,7 +209,15 @@ def test_duplicate_ids():
 @pytest.mark.parametrize("field", ["area", "iy", "iz", "j"])
 def test_non_positive_section(field):
     kw = dict(area=1e-3, iy=1e-7, iz=1e-7, j=1e-7)
+    # the area must be > 0; a zero moment or J is a beam without that
+    # stiffness (Nastran's blank I2 or J), a negative one is refused
     kw[field] = 0.0
+    if field == "area":
+        with pytest.raises(ValueError, match="area must be > 0"):
+            Section(**kw)
+    else:
+        assert getattr(Section(**kw), field) == 0.0
+    kw[field] = -1e-9
     with pytest.raises(ValueError, match=field):
         Section(**kw)
 
@@ -221,7 +229,7 @@ def test_zero_section_in_rust_names_beam():
     object.__setattr__(bad, "iy", -1.0)
     m._beams[100].section = bad
     m._touch()
-    with pytest.raises(ValueError, match="beam 100: Iy must be > 0"):
+    with pytest.raises(ValueError, match="Iy of beam 100 must be >= 0, got -1"):
         pf.modes(m)
 
 

@@ -35,7 +35,7 @@ def api_cantilever(lumped=False) -> Model:
 
 
 def test_nastran_reals():
-    from packfatigue.structure.nastran import _real
+    from packfatigue.structure.bulk import nastran_real as _real
 
     assert _real("1.-3") == 1e-3
     assert _real("7.85-9") == 7.85e-9
@@ -81,7 +81,7 @@ def test_lumped_mass_unless_coupmass(tmp_path):
 
 def _read_all():
     with pytest.warns(NastranWarning) as rec:
-        m = read_bdf(DATA / "all_cards.bdf")
+        m = read_bdf(DATA / "all_cards.bdf", skip_solids=True)
     return m, rec
 
 
@@ -92,8 +92,9 @@ def test_every_card_type():
     for part in ("CQUAD4 x2", "EIGRL x1", "PARAM,GRDPNT x1"):
         assert part in msg
     assert issubclass(NastranWarning, UserWarning)
-    # GRID (large field, free, small, CP = 0 written out)
-    np.testing.assert_array_equal(m.node_ids, [1, 2, 3, 4, 5, 6])
+    # GRID (large field, free, small, CP = 0 written out), and the two points
+    # of the separated CBUSH 303 (below)
+    np.testing.assert_array_equal(m.node_ids, [1, 2, 3, 4, 5, 6, 7, 8])
     np.testing.assert_allclose(m.coordinates([1, 3, 6]), [[0, 0, 0], [1, 1, 0], [1, 1, 0.5]])
     # PBAR with K1, K2 on its third line; MAT1 with G given
     b = m._beams[101]
@@ -112,7 +113,12 @@ def test_every_card_type():
                                [[0.2, -0.01, -0.02], [-0.01, 0.3, -0.03], [-0.02, -0.03, 0.4]])
     # PBUSH / CBUSH, to ground and node to node (from the INCLUDE)
     assert m._springs[302] == (1, None, (1e6, 2e6, 3e6, 4e3, 5e3, 6e3))
-    assert m._springs[303][:2] == (2, 5)
+    # GA = 2 and GB = 5 are 1.5 m apart: the spring sits half way, on rigid
+    # arms from each grid (Nastran's CBUSH with S = 0.5)
+    assert m._springs[303][:2] == (7, 8)
+    np.testing.assert_allclose(m.coordinates([7, 8]), [[0.5, 0.5, 0.25]] * 2)
+    arms = {(r.independent, tuple(r.dependents), r.dofs) for r in m._rigids.values()}
+    assert {(2, (7,), (1,) * 6), (5, (8,), (1,) * 6)} <= arms
     # RBE2 (trailing comma), SPC1 with THRU, GRID PS
     r = m._rigids[401]
     assert (r.independent, r.dependents, r.dofs) == (4, [5, 6], (1,) * 6)
@@ -206,14 +212,14 @@ def _write(tmp_path, body: str, name="bad.bdf") -> Path:
     [
         ("GRID,1,,0.,0.,0.\nGRID,2,,1.,x,0.\n", r"GRID 2 \(.*bad\.bdf, line 3\): field 4 \(X2\) must be a number"),
         ("GRID,1,,0.,0.,0.\nGRID,1,,1.,0.,0.\n", r"GRID 1 \(.*line 3\): duplicate node ID 1"),
-        ("GRID,1,5,0.,0.,0.\n", r"GRID 1 .*line 2.*CP = 5: only the basic coordinate system"),
-        ("GRID,1,,0.,0.,0.,2\n", r"CD = 2"),
+        ("GRID,1,5,0.,0.,0.\n", r"GRID 1 .*line 2.*refers to a coordinate system or grid that is not"),
+        ("GRID,1,,0.,0.,0.,2\n", r"CD = 2: coordinate system 2 is not in the file"),
         ("MAT1,1,2.+11,,,7800.\n", r"MAT1 1 .*give G or NU"),
         ("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBAR,9,4,1,2,0.,0.,1.\n", r"CBAR 9 .*line 4.*property 4"),
         ("MAT1,1,2.+11,,.3,7800.\nPBAR,4,1,1.-4,1.-9,1.-9,1.-9\nGRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\n"
          "CBAR,9,4,1,2\n", r"CBAR 9 .*orientation"),
-        ("MAT1,1,2.+11,,.3,7800.\nPBAR,4,1,1.-4,1.-9,1.-9,1.-9\nGRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\n"
-         "CBAR,9,4,1,2,0.,0.,1.\n,1\n", r"CBAR 9 .*pin flags"),
+        ("MAT1,1,2.+11,,.3,7800.\nPBAR,4,1,1.-4,1.-9,1.-9,1.-9\nGRID,1,,0.,0.,0.\nGRID,2,,1.,1.,0.\n"
+         "CBAR,9,4,1,2,0.,0.,1.\n,4\n", r"CBAR 9 .*pin flags 4 release some of components 456 of an element not aligned"),
         ("MAT1,1,2.+11,,.3,7800.\nPBAR,4,1,-1.-4,1.-9,1.-9,1.-9\nGRID,1,,0.,0.,0.\n",
          r"PBAR 4 .*line 3.*area must be > 0"),
         ("MAT1,1,2.+11,,.3,7800.\nPBAR,4,1,1.-4,1.-9,1.-9,1.-9,,,+C\n+C,,,,,,,,,+D\n+D,,,1.-10\n",
@@ -221,8 +227,8 @@ def _write(tmp_path, body: str, name="bad.bdf") -> Path:
         ("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nRBE2,5,1,123456,1\n", r"RBE2 5 .*line 4.*both its independent"),
         ("GRID,1,,0.,0.,0.\nSPC1,1,1237,1\n", r"SPC1 1 .*C\) must be DOF components"),
         ("GRID,1,,0.,0.,0.\nSPC,1,1,3,0.01\n", r"SPC 1 .*enforced displacements"),
-        ("GRID,1,,0.,0.,0.\nCONM2,7,1,3,1.\n", r"CONM2 7 .*CID = 3"),
-        ("GRID,1,,0.,0.,0.\nPBUSH,3,K,1.,1.\nCBUSH,4,3,1,,,,,5\n", r"CBUSH 4 .*CID = 5"),
+        ("GRID,1,,0.,0.,0.\nCONM2,7,1,3,1.\n", r"CONM2 7 .*coordinate system 3 is not in the file"),
+        ("GRID,1,,0.,0.,0.\nPBUSH,3,K,1.,1.\nCBUSH,4,3,1,,,,,5\n", r"CBUSH 4 .*coordinate system 5 is not in the file"),
         ("GRID,1,,0.,0.,0.\nPBUSH,3,B,1.\n", r"PBUSH 3 .*no K line"),
         ("+A,1.,2.\n", r"line 2: a continuation line with no card"),
     ],

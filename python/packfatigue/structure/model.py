@@ -100,9 +100,9 @@ class Section:
     iy, iz : float
         Second moments of area about the local y and z axes [m^4]; ``iz``
         governs bending in the local x-y plane (Nastran I1), ``iy`` in the
-        x-z plane (Nastran I2).
+        x-z plane (Nastran I2). 0 (no stiffness in that plane) is allowed.
     j : float
-        Torsion constant [m^4].
+        Torsion constant [m^4]; 0 (no torsional stiffness) is allowed.
     shear_area_y, shear_area_z : float, optional
         Shear areas [m^2]. Given: the beam is Timoshenko (shear-flexible);
         omitted: Euler-Bernoulli.
@@ -119,10 +119,14 @@ class Section:
     nsm: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("area", "iy", "iz", "j"):
+        if not (math.isfinite(self.area) and self.area > 0):
+            raise ValueError(f"Section: area must be > 0, got {self.area}")
+        # 0 is allowed: no stiffness in that plane or in torsion (a Nastran
+        # PBAR with I2 or J blank), for a model that holds those DOFs otherwise
+        for name in ("iy", "iz", "j"):
             v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"Section: {name} must be > 0, got {v}")
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"Section: {name} must be >= 0, got {v}")
 
     @classmethod
     def rectangle(cls, b: float, h: float, *, timoshenko: bool = False) -> Section:
@@ -176,6 +180,7 @@ class _Beam:
     section: Section
     material: Material
     orientation: tuple[float, float, float]
+    torsion_mass: bool = True
 
 
 @dataclass
@@ -214,6 +219,7 @@ class Model:
     _springs: dict[int, tuple[int, int | None, tuple[float, ...]]] = field(default_factory=dict, repr=False)
     _rigids: dict[int, _Rigid] = field(default_factory=dict, repr=False)
     _spcs: list[tuple[int, tuple[int, ...]]] = field(default_factory=list, repr=False)
+    _mass_matrices: list[tuple[int, tuple[float, ...]]] = field(default_factory=list, repr=False)
     groups: dict[str, list[int]] = field(default_factory=dict, repr=False)
     _cache: object = field(default=None, repr=False)
 
@@ -246,6 +252,7 @@ class Model:
         section: Section,
         material: Material,
         orientation: tuple[float, float, float] | None = None,
+        torsion_mass: bool = True,
     ) -> int:
         """Add beam ``id`` from ``node_a`` to ``node_b``.
 
@@ -256,6 +263,10 @@ class Model:
             A global vector that, with the beam axis, spans the local x-y
             plane (Nastran's CBAR/CBEAM v vector). Default: global z, or
             global y for a beam along z.
+        torsion_mass : bool, optional
+            The beam's mass holds its torsional inertia ``rho (Iy + Iz) L``
+            (default True, as Nastran's CBEAM); False as Nastran's CBAR,
+            whose mass has none.
         """
         id = int(id)
         if id in self._beams or id in self._springs or id in self._rigids:
@@ -273,7 +284,8 @@ class Model:
         ov = tuple(float(v) for v in orientation)
         if len(ov) != 3:
             raise ValueError(f"beam {id}: orientation must have 3 components")
-        self._beams[id] = _Beam(id, int(node_a), int(node_b), section, material, ov)  # type: ignore[arg-type]
+        self._beams[id] = _Beam(id, int(node_a), int(node_b), section, material, ov,  # type: ignore[arg-type]
+                                bool(torsion_mass))
         self._touch()
         return id
 
@@ -310,6 +322,23 @@ class Model:
             raise ValueError(f"mass at node {node}: the moments of inertia must be >= 0")
         off = (0.0, 0.0, 0.0) if offset is None else tuple(float(v) for v in offset)
         self._masses.append((int(node), m, tuple(j.ravel()), off))  # type: ignore[arg-type]
+        self._touch()
+
+    def add_mass_matrix(self, node: int, matrix) -> None:
+        """Add a 6 x 6 mass matrix at ``node`` (Nastran's CONM1, or a grounded
+        CMASS on one DOF), in global axes [kg, kg m, kg m^2]; it must be
+        symmetric with a diagonal >= 0."""
+        self._need_node(node, "mass matrix")
+        m = np.asarray(matrix, dtype=float)
+        if m.shape != (6, 6):
+            raise ValueError(f"mass matrix at node {node}: must be 6 x 6, got shape {m.shape}")
+        if not np.all(np.isfinite(m)):
+            raise ValueError(f"mass matrix at node {node}: must be finite")
+        if not np.allclose(m, m.T, rtol=1e-9, atol=1e-12 * max(1.0, float(np.abs(m).max()))):
+            raise ValueError(f"mass matrix at node {node}: must be symmetric")
+        if np.any(np.diag(m) < 0):
+            raise ValueError(f"mass matrix at node {node}: the diagonal must be >= 0")
+        self._mass_matrices.append((int(node), tuple(m.ravel())))
         self._touch()
 
     def add_spring(self, node_a: int, node_b_or_none: int | None, stiffness, *, id: int | None = None) -> int:
@@ -431,7 +460,8 @@ class Model:
 
     def total_mass(self) -> float:
         """Total mass: beams plus concentrated masses [kg]."""
-        return self.beam_mass() + sum(m for _, m, _, _ in self._masses)
+        return (self.beam_mass() + sum(m for _, m, _, _ in self._masses)
+                + sum(float(np.mean(mm[0:21:7])) for _, mm in self._mass_matrices))
 
     def rigid_body_mass(self) -> np.ndarray:
         """The 6x6 rigid-body mass matrix about the origin, ``R^T M R``
@@ -481,6 +511,11 @@ class Model:
                 "g": floats([b.material.shear_modulus for b in beams]),
                 "density": floats([b.material.density for b in beams]),
                 "nsm": floats([b.section.nsm for b in beams]),
+                "torsion_mass": ints([1 if b.torsion_mass else 0 for b in beams]),
+            },
+            mass_matrices={
+                "node": ints([index[n] for n, _ in self._mass_matrices]),
+                "m": floats([mm for _, mm in self._mass_matrices], 36),
             },
             masses={
                 "node": ints([index[n] for n, _, _, _ in self._masses]),

@@ -63,7 +63,9 @@ def write_bdf(model: Model, path) -> Path:
     -------
     Path
         The file written. It holds ``BEGIN BULK``, one MAT1 and PBAR per
-        distinct material and section, CBAR, CONM2, CBUSH/PBUSH (PBUSH ID =
+        distinct material and section (PBEAM and CBEAM for the beams whose
+        mass holds their torsional inertia, the default; PBAR and CBAR for
+        the others, as Nastran's elements), CONM1, CONM2, CBUSH/PBUSH (PBUSH ID =
         element ID), RBE2 and SPC1 (set 1), ``PARAM,COUPMASS`` for a
         consistent-mass model, and ``ENDDATA``. Node groups
         (``Model.groups``) are not written.
@@ -80,23 +82,37 @@ def write_bdf(model: Model, path) -> Path:
     for nid, (x, y, z) in model._nodes.items():
         lines += _large("GRID", [_i16(nid), "", _f16(x), _f16(y), _f16(z)])
     mats: dict[Material, int] = {}
-    secs: dict[tuple[Section, int], int] = {}
+    secs: dict[tuple[Section, int, bool], int] = {}
     for b in model._beams.values():
         mid = mats.setdefault(b.material, len(mats) + 1)
-        secs.setdefault((b.section, mid), len(secs) + 1)
+        secs.setdefault((b.section, mid, b.torsion_mass), len(secs) + 1)
     for mat, mid in mats.items():
         nu = mat.nu if mat.nu is not None else (0.3 if mat.g is None else None)
         lines += _large("MAT1", [_i16(mid), _f16(mat.e), "" if mat.g is None else _f16(mat.g),
                                  "" if nu is None else _f16(nu), _f16(mat.density)])
-    for (sec, mid), pid in secs.items():
-        k1 = "" if sec.shear_area_y is None else _f16(sec.shear_area_y / sec.area)
-        k2 = "" if sec.shear_area_z is None else _f16(sec.shear_area_z / sec.area)
-        lines += _large("PBAR", [_i16(pid), _i16(mid), _f16(sec.area), _f16(sec.iz), _f16(sec.iy), _f16(sec.j),
-                                 _f16(sec.nsm), "", *[""] * 8, k1, k2])
+    for (sec, mid, beam), pid in secs.items():
+        if beam:  # PBEAM: K1, K2 default to 1 there, so an Euler-Bernoulli beam writes 0
+            k1 = _f16(0.0) if sec.shear_area_y is None else _f16(sec.shear_area_y / sec.area)
+            k2 = _f16(0.0) if sec.shear_area_z is None else _f16(sec.shear_area_z / sec.area)
+            lines += _large("PBEAM", [_i16(pid), _i16(mid), _f16(sec.area), _f16(sec.iz), _f16(sec.iy), "",
+                                      _f16(sec.j), _f16(sec.nsm), *[""] * 8, k1, k2])
+        else:
+            k1 = "" if sec.shear_area_y is None else _f16(sec.shear_area_y / sec.area)
+            k2 = "" if sec.shear_area_z is None else _f16(sec.shear_area_z / sec.area)
+            lines += _large("PBAR", [_i16(pid), _i16(mid), _f16(sec.area), _f16(sec.iz), _f16(sec.iy),
+                                     _f16(sec.j), _f16(sec.nsm), "", *[""] * 8, k1, k2])
     for b in model._beams.values():
-        pid = secs[(b.section, mats[b.material])]
-        lines += _large("CBAR", [_i16(b.id), _i16(pid), _i16(b.a), _i16(b.b), *map(_f16, b.orientation)])
-    for k, (node, m, j, off) in enumerate(model._masses, start=1):
+        pid = secs[(b.section, mats[b.material], b.torsion_mass)]
+        card = "CBEAM" if b.torsion_mass else "CBAR"
+        lines += _large(card, [_i16(b.id), _i16(pid), _i16(b.a), _i16(b.b), *map(_f16, b.orientation)])
+    # mass element IDs after every other element's (Nastran wants them distinct)
+    eid = max([*model._beams, *model._springs, *model._rigids], default=0)
+    for node, mm in model._mass_matrices:  # CONM1: the lower triangle, row by row
+        m6 = np.reshape(mm, (6, 6))
+        low = [_f16(m6[i, j]) for i in range(6) for j in range(i + 1)]
+        eid += 1
+        lines += _large("CONM1", [_i16(eid), _i16(node), "", *low])
+    for k, (node, m, j, off) in enumerate(model._masses, start=eid + 1):
         jj = np.reshape(j, (3, 3))
         lines += _large("CONM2", [_i16(k), _i16(node), "", _f16(m), *map(_f16, off), "",
                                   _f16(jj[0, 0]), _f16(-jj[1, 0]), _f16(jj[1, 1]), _f16(-jj[2, 0]),

@@ -39,6 +39,8 @@ struct Beams<'py> {
     g: PyReadonlyArray1<'py, f64>,
     density: PyReadonlyArray1<'py, f64>,
     nsm: PyReadonlyArray1<'py, f64>,
+    /// 1: the mass holds the torsional inertia (CBEAM), 0: not (CBAR).
+    torsion_mass: PyReadonlyArray1<'py, i64>,
 }
 
 /// Concentrated masses: node, mass, inertia `(n, 9)` (row-major 3 x 3)
@@ -50,6 +52,15 @@ struct Masses<'py> {
     mass: PyReadonlyArray1<'py, f64>,
     inertia: PyReadonlyArray2<'py, f64>,
     offset: PyReadonlyArray2<'py, f64>,
+}
+
+/// Nodal 6 x 6 mass matrices (CONM1, grounded CMASS): node and `(n, 36)`
+/// (row-major, global axes).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct MassMatrices<'py> {
+    node: PyReadonlyArray1<'py, i64>,
+    m: PyReadonlyArray2<'py, f64>,
 }
 
 /// Springs between nodes `a` and `b` (`-1`: to ground), six stiffnesses
@@ -186,14 +197,15 @@ struct Model<'py> {
     nodes: Nodes<'py>,
     beams: Beams<'py>,
     masses: Masses<'py>,
+    mass_matrices: MassMatrices<'py>,
     springs: Springs<'py>,
     rigids: Rigids<'py>,
     spcs: Spcs<'py>,
 }
 
 /// Assemble a model given as a dict of the dicts of named arrays of each
-/// kind of element (`nodes`, `beams`, `masses`, `springs`, `rigids`,
-/// `spcs`); `lumped` for lumped beam masses.
+/// kind of element (`nodes`, `beams`, `masses`, `mass_matrices`, `springs`,
+/// `rigids`, `spcs`); `lumped` for lumped beam masses.
 #[pyfunction]
 #[pyo3(signature = (model, lumped))]
 fn assemble(py: Python<'_>, model: Model<'_>, lumped: bool) -> Result<PyFeModel> {
@@ -201,6 +213,7 @@ fn assemble(py: Python<'_>, model: Model<'_>, lumped: bool) -> Result<PyFeModel>
         nodes,
         beams,
         masses,
+        mass_matrices,
         springs,
         rigids,
         spcs,
@@ -227,6 +240,7 @@ fn assemble(py: Python<'_>, model: Model<'_>, lumped: bool) -> Result<PyFeModel>
     );
     let (e, g) = (c(&beams.e, "e")?, c(&beams.g, "g")?);
     let (rho, nsm) = (c(&beams.density, "density")?, c(&beams.nsm, "nsm")?);
+    let tm = col(&beams.torsion_mass, nb, "beams torsion_mass")?;
     let (id, a, b) = (
         beams.id.as_slice()?,
         col(&beams.a, nb, "beams a")?,
@@ -249,6 +263,7 @@ fn assemble(py: Python<'_>, model: Model<'_>, lumped: bool) -> Result<PyFeModel>
             g: g[i],
             density: rho[i],
             nsm: nsm[i],
+            torsion_mass: tm[i] != 0,
         });
     }
 
@@ -266,6 +281,14 @@ fn assemble(py: Python<'_>, model: Model<'_>, lumped: bool) -> Result<PyFeModel>
             inertia: inr,
             offset: [offset[3 * i], offset[3 * i + 1], offset[3 * i + 2]],
         });
+    }
+
+    let mmn = mass_matrices.node.as_slice()?;
+    let mmv = table(&mass_matrices.m, mmn.len(), 36, "mass_matrices m")?;
+    for (i, &n) in mmn.iter().enumerate() {
+        let mut mm = [0.0; 36];
+        mm.copy_from_slice(&mmv[36 * i..36 * i + 36]);
+        inp.mass_matrices.push((idx(n, "mass matrix")?, mm));
     }
 
     let sid = springs.id.as_slice()?;

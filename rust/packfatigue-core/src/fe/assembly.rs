@@ -101,6 +101,31 @@ pub(super) fn element_triplets(inp: &ModelInput) -> Result<FullTriplets, FeError
             }
         }
     }
+    for (node, mm) in &inp.mass_matrices {
+        if *node >= n {
+            return Err(FeError::BadIndex {
+                what: "mass matrix node".into(),
+                index: *node,
+            });
+        }
+        let id = inp.node_ids[*node];
+        finite(|| format!("the mass matrix at node {id}"), mm)?;
+        for i in 0..6 {
+            if mm[7 * i] < 0.0 {
+                return Err(FeError::Negative {
+                    what: format!("the diagonal term {} of the mass matrix at node {id}", i + 1),
+                    value: mm[7 * i],
+                });
+            }
+            for j in 0..6 {
+                // symmetric by construction: the mean of the two triangles
+                let v = 0.5 * (mm[6 * i + j] + mm[6 * j + i]);
+                if v != 0.0 {
+                    m.push((6 * node + i, 6 * node + j, v));
+                }
+            }
+        }
+    }
     for sp in &inp.springs {
         if sp.a >= n || sp.b.is_some_and(|b| b >= n) {
             return Err(FeError::BadIndex {

@@ -100,7 +100,11 @@ pub fn beam_local(bm: &Beam, length: f64, lumped: bool) -> ([f64; 144], [f64; 14
         }
     }
     let mt = (bm.density * bm.area + bm.nsm) * l;
-    let it = bm.density * (bm.iy + bm.iz) * l;
+    let it = if bm.torsion_mass {
+        bm.density * (bm.iy + bm.iz) * l
+    } else {
+        0.0
+    };
     if lumped {
         for i in [0, 1, 2, 6, 7, 8] {
             m[i * 12 + i] = mt / 2.0;
@@ -189,11 +193,18 @@ pub(super) fn check_beam(bm: &Beam) -> Result<(), FeError> {
             bm.orientation[2],
         ],
     )?;
+    // Iy, Iz or J may be 0 (no stiffness in that plane or in torsion, as a
+    // Nastran PBAR with a blank I2 or J), never negative
+    for (property, value) in [("Iy", bm.iy), ("Iz", bm.iz), ("the torsion constant J", bm.j)] {
+        if value < 0.0 {
+            return Err(FeError::Negative {
+                what: format!("{property} of beam {}", bm.id),
+                value,
+            });
+        }
+    }
     for (property, value) in [
         ("the area A", bm.area),
-        ("Iy", bm.iy),
-        ("Iz", bm.iz),
-        ("the torsion constant J", bm.j),
         ("Young's modulus E", bm.e),
         ("the shear modulus G", bm.g),
     ] {

@@ -11,9 +11,10 @@
 //! is given, Timoshenko (shear-flexible, Przemieniecki's interdependent
 //! shape functions) otherwise. The consistent mass holds the translational
 //! inertia of those shape functions, the axial inertia and the torsional
-//! inertia `rho * (Iy + Iz) * L`; the rotary inertia of bending is left out,
-//! as in Nastran's CBAR/CBEAM default. The lumped mass puts half the beam's
-//! mass and torsional inertia at each end.
+//! inertia `rho * (Iy + Iz) * L` (unless `torsion_mass` is off, as for
+//! Nastran's CBAR); the rotary inertia of bending is left out, as in
+//! Nastran's CBAR/CBEAM default. The lumped mass puts half the beam's mass
+//! and torsional inertia at each end.
 //!
 //! Files: `element.rs` (the beam), `rigid.rs` (rigid links, rigid-body
 //! motions), `assembly.rs` (sparse assembly onto the free set),
@@ -55,6 +56,9 @@ pub struct Beam {
     pub density: f64,
     /// Non-structural mass per length [kg/m].
     pub nsm: f64,
+    /// Whether the mass holds the torsional inertia `rho (Iy + Iz) L`
+    /// (Nastran's CBEAM does, its CBAR does not).
+    pub torsion_mass: bool,
 }
 
 /// A concentrated mass (CONM2).
@@ -98,6 +102,9 @@ pub struct ModelInput {
     pub rigids: Vec<Rigid>,
     /// (node, fixed components).
     pub spcs: Vec<(usize, [bool; 6])>,
+    /// (node, symmetric 6 x 6 mass matrix, row-major, global axes): CONM1 and
+    /// grounded CMASS.
+    pub mass_matrices: Vec<(usize, [f64; 36])>,
     pub lumped: bool,
 }
 
@@ -229,6 +236,23 @@ mod tests {
             g: e / 2.6,
             density: 7800.0,
             nsm: 0.0,
+            torsion_mass: true,
+        }
+    }
+
+    #[test]
+    fn torsional_inertia_only_when_asked() {
+        let l = 0.7;
+        let it = 7800.0 * (1e-7 + 2e-7) * l;
+        for lumped in [true, false] {
+            let mut bm = bar(210e9);
+            let (_, m) = beam_local(&bm, l, lumped);
+            let want = if lumped { it / 2.0 } else { it / 3.0 };
+            assert!((m[3 * 12 + 3] - want).abs() < 1e-15 * it.max(1.0));
+            bm.torsion_mass = false; // Nastran's CBAR
+            let (_, m) = beam_local(&bm, l, lumped);
+            assert_eq!((m[3 * 12 + 3], m[3 * 12 + 9], m[9 * 12 + 9]), (0.0, 0.0, 0.0));
+            assert!(m[0] > 0.0); // the translational mass stays
         }
     }
 

@@ -108,6 +108,7 @@ pub fn random_frame(seed: u64, n_nodes: usize, extra: usize, n_masses: usize) ->
                 g: e / 2.6,
                 density: rho,
                 nsm: 0.0,
+                torsion_mass: true,
             }
         })
         .collect();

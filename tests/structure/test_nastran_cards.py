@@ -1,0 +1,319 @@
+"""Nastran's conventions, each on a deck written here with a closed form or
+an equivalent deck to compare with: CBAR and CBEAM mass, CBUSH between
+separated grids, library sections, coordinate systems, offsets and pin
+flags, RBAR, scalar and 6 x 6 masses, SPCADD, MAT1 with blanks, and the
+decks refused with a message."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import packfatigue as pf
+from packfatigue.modes.reduction import guyan
+from packfatigue.structure import NastranWarning, read_bdf
+
+E, NU, RHO = 2.1e11, 0.3, 7850.0
+G_MOD = E / (2 * (1 + NU))
+
+
+def _deck(tmp_path, body: str, name: str = "deck.bdf"):
+    p = tmp_path / name
+    p.write_text("BEGIN BULK\n" + body.strip() + "\nENDDATA\n")
+    return p
+
+
+def _read(p, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", NastranWarning)
+        return read_bdf(p, **kw)
+
+
+MAT = "MAT1,1,2.1+11,,.3,7850.\n"
+PBAR = "PBAR,1,1,1.-3,2.-7,3.-7,4.-7\n"
+PBEAM = "PBEAM,1,1,1.-3,2.-7,3.-7,0.,4.-7,0.\n,,,,,,,,\n,0.,0.\n"
+
+
+# ------------------------------------------------------- CBAR / CBEAM mass
+@pytest.mark.parametrize("lumped", [True, False])
+def test_cbar_mass_has_no_torsional_inertia_cbeam_has(tmp_path, lumped):
+    body = MAT + "GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\n" + ("" if lumped else "PARAM,COUPMASS,1\n")
+    bar = _read(_deck(tmp_path, body + PBAR + "CBAR,7,1,1,2,0.,0.,1.\n", "bar.bdf"))
+    beam = _read(_deck(tmp_path, body + PBEAM + "CBEAM,7,1,1,2,0.,0.,1.\n", "beam.bdf"))
+    _, m_bar, dofs = bar.matrices()
+    _, m_beam, _ = beam.matrices()
+    rx = np.flatnonzero(dofs["component"].to_numpy() == 4)
+    it = RHO * (2e-7 + 3e-7) * 2.0  # rho (I1 + I2) L
+    np.testing.assert_array_equal(m_bar.toarray()[np.ix_(rx, rx)], 0.0)
+    want = [[it / 2, 0], [0, it / 2]] if lumped else [[it / 3, it / 6], [it / 6, it / 3]]
+    np.testing.assert_allclose(m_beam.toarray()[np.ix_(rx, rx)], want, rtol=1e-12)
+    # the translational mass is the same for both
+    tx = np.flatnonzero(dofs["component"].to_numpy() == 1)
+    np.testing.assert_allclose(m_bar.toarray()[np.ix_(tx, tx)], m_beam.toarray()[np.ix_(tx, tx)], rtol=1e-12)
+
+
+def test_cbar_torsion_mode_is_the_tip_inertia_on_the_shaft(tmp_path):
+    # a clamped shaft of 2 m with a tip inertia: torsion omega^2 = G J / (L I)
+    # for a CBAR (no shaft inertia), G J / (L (I + it / 2)) for a lumped CBEAM
+    tip = 3.0
+    body = (MAT + "GRID,1,,0.,0.,0.,,123456\nGRID,2,,2.,0.,0.\n"
+            f"CONM2,9,2,,100.,,,,,\n,{tip},0.,1.,0.,0.,1.\n")
+    bar = _read(_deck(tmp_path, body + PBAR + "CBAR,7,1,1,2,0.,0.,1.\n", "bar.bdf"))
+    beam = _read(_deck(tmp_path, body + PBEAM + "CBEAM,7,1,1,2,0.,0.,1.\n", "beam.bdf"))
+    kt = G_MOD * 4e-7 / 2.0
+    it = RHO * 5e-7 * 2.0
+    for model, inertia in ((bar, tip), (beam, tip + it / 2)):
+        m = pf.modes(model, method="dense")
+        f = 2 * np.pi * m.frequencies_hz
+        want = math.sqrt(kt / inertia)
+        assert np.min(np.abs(f - want)) < 1e-9 * want, (f, want)
+
+
+# ---------------------------------------------- CBUSH on separated grids
+CBUSH_K = "PBUSH,5,K,1.+6,2.+6,3.+6,4.+4,5.+4,6.+4\n"
+
+
+def test_cbush_between_separated_grids_sits_on_rigid_arms(tmp_path):
+    grids = "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.4,0.2\nCONM2,8,1,,1.\nCONM2,9,2,,1.\n"
+    sep = _read(_deck(tmp_path, grids + CBUSH_K + "CBUSH,3,5,1,2,,,,0\n", "sep.bdf"))
+    # the same written out: two points half way, RBE2 arms, a coincident spring
+    explicit = _read(_deck(tmp_path, grids + CBUSH_K + "GRID,11,,.5,.2,.1\nGRID,12,,.5,.2,.1\n"
+                           "RBE2,21,1,123456,11\nRBE2,22,2,123456,12\nCBUSH,3,5,11,12,,,,0\n", "exp.bdf"))
+    k1, _, d1 = sep.matrices()
+    k2, _, d2 = explicit.matrices()
+    assert d1.equals(d2)
+    np.testing.assert_allclose(k1.toarray(), k2.toarray(), rtol=1e-12, atol=1e-6)
+    # rigid-body invariant: a rotation of the pair as one body stretches nothing
+    x = sep.coordinates([1, 2])
+    for axis in np.eye(3):
+        r = np.zeros(k1.shape[0])
+        for n, p in zip((1, 2), x):
+            rows = [int(i) for i in np.flatnonzero(d1["node"].to_numpy() == n)]
+            r[rows[:3]] = np.cross(axis, p)
+            r[rows[3:]] = axis
+        assert abs(r @ (k1 @ r)) < 1e-6 * 6e4, axis
+    # S = 0 puts the spring at GA, S = 1 at GB
+    at_a = _read(_deck(tmp_path, grids + CBUSH_K + "CBUSH,3,5,1,2,,,,0\n,0.\n", "s0.bdf"))
+    np.testing.assert_allclose(at_a.coordinates([3, 4]), [[0, 0, 0]] * 2)
+
+
+def test_cbush_in_a_permuted_system(tmp_path):
+    # CID 4: x along basic y, y along basic -x (a 90 degree turn about z)
+    body = ("CORD2R,4,,0.,0.,0.,0.,0.,1.\n,0.,1.,0.\nGRID,1,,0.,0.,0.\n" + CBUSH_K
+            + "CBUSH,3,5,1,,,,,4\n")
+    m = _read(_deck(tmp_path, body))
+    assert m._springs[3][2] == (2e6, 1e6, 3e6, 5e4, 4e4, 6e4)
+
+
+# ------------------------------------------------------ library sections
+@pytest.mark.parametrize("kind, dims, a, i1, i2, j", [
+    ("ROD", [0.01], math.pi * 1e-4, math.pi * 1e-8 / 4, math.pi * 1e-8 / 4, math.pi * 1e-8 / 2),
+    ("TUBE", [0.02, 0.015], math.pi * (4e-4 - 2.25e-4), math.pi * (1.6e-7 - 5.0625e-8) / 4,
+     math.pi * (1.6e-7 - 5.0625e-8) / 4, math.pi * (1.6e-7 - 5.0625e-8) / 2),
+    ("BAR", [0.04, 0.01], 4e-4, 0.01 * 0.04**3 / 12, 0.04 * 0.01**3 / 12,
+     0.04 * 0.01**3 * (1 / 3 - 0.21 * 0.25 * (1 - 0.25**4 / 12))),
+    ("BOX", [0.1, 0.06, 0.005, 0.005], 0.1 * 0.06 - 0.09 * 0.05,
+     (0.06 * 0.1**3 - 0.05 * 0.09**3) / 12, (0.1 * 0.06**3 - 0.09 * 0.05**3) / 12,
+     2 * 0.005 * 0.095**2 * 0.055**2 / (0.1 + 0.06 - 0.01)),
+])
+@pytest.mark.parametrize("card", ["PBARL", "PBEAML"])
+def test_library_sections(tmp_path, kind, dims, a, i1, i2, j, card):
+    elem = "CBAR" if card == "PBARL" else "CBEAM"
+    body = (MAT + "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\n" + f"{card},1,1,,{kind}\n,"
+            + ",".join(str(d) for d in dims) + ",0.5\n" + f"{elem},7,1,1,2,0.,0.,1.\n")
+    sec = _read(_deck(tmp_path, body))._beams[7].section
+    np.testing.assert_allclose([sec.area, sec.iz, sec.iy, sec.j, sec.nsm], [a, i1, i2, j, 0.5], rtol=1e-12)
+    assert sec.shear_area_y is None  # Euler-Bernoulli
+
+
+def test_library_cantilever_matches_the_closed_form(tmp_path):
+    # 40 elements of a 1 m steel ROD cantilever: first bending within 1e-5 of
+    # 1.8751^2 sqrt(E I / (rho A L^4)) / (2 pi)
+    n, r = 40, 0.01
+    grids = "".join(f"GRID,{k + 1},,{k / n},0.,0.{',,123456' if k == 0 else ''}\n" for k in range(n + 1))
+    bars = "".join(f"CBAR,{k + 1},1,{k + 1},{k + 2},0.,0.,1.\n" for k in range(n))
+    m = _read(_deck(tmp_path, "PARAM,COUPMASS,1\n" + MAT + "PBARL,1,1,,ROD\n,0.01\n" + grids + bars))
+    f = pf.modes(m, n_modes=1).frequencies_hz[0]
+    i, a = math.pi * r**4 / 4, math.pi * r**2
+    want = 1.875104**2 * math.sqrt(E * i / (RHO * a)) / (2 * math.pi)
+    assert f == pytest.approx(want, rel=1e-5)
+
+
+# ---------------------------------------------------- coordinate systems
+FRAME = """
+GRID,1,{cp},0.,0.,0.
+GRID,2,{cp},1.,0.,0.
+GRID,3,{cp},1.,0.,1.
+GRID,4,{cp},0.,.5,1.
+CBAR,11,1,1,2,0.,1.,0.
+CBAR,12,1,2,3,0.,1.,0.
+CBAR,13,1,3,4,0.,1.,0.
+CONM2,21,3,,5.
+CONM2,22,4,,3.
+"""
+
+
+def test_a_frame_in_a_rotated_system_has_the_frame_s_modes(tmp_path):
+    basic = _read(_deck(tmp_path, MAT + PBAR + FRAME.format(cp=""), "basic.bdf"))
+    # system 7, itself given in system 6: a rotation about an oblique axis and a shift
+    rot = ("CORD2R,6,,1.,2.,3.,1.,3.,3.\n,2.,2.,3.\n"   # z along basic y, x along basic x
+           "CORD2R,7,6,0.,0.,0.,.6,0.,.8\n,.8,0.,-.6\n")
+    # the orientation vector is in the displacement system of GA: CD = 7 too
+    frame = FRAME.format(cp="7").replace("0.,0.,0.\n", "0.,0.,0.,7\n", 1)
+    frame = "\n".join(ln + ",7" if ln.startswith("GRID") and ln.count(",") == 5 else ln
+                      for ln in frame.splitlines())
+    turned = _read(_deck(tmp_path, MAT + PBAR + rot + frame, "rotated.bdf"))
+    fa = pf.modes(basic, method="dense").frequencies_hz
+    fb = pf.modes(turned, method="dense").frequencies_hz
+    flex = fa > 1.0
+    np.testing.assert_allclose(fb[flex], fa[flex], rtol=1e-9)
+    # and the grids are where the two rotations put them, distances kept
+    xa, xb = basic.coordinates(), turned.coordinates()
+    np.testing.assert_allclose(np.linalg.norm(xb[1:] - xb[0], axis=1),
+                               np.linalg.norm(xa[1:] - xa[0], axis=1), rtol=1e-12)
+
+
+def test_cylindrical_and_grid_defined_systems(tmp_path):
+    body = ("CORD2C,3,,0.,0.,1.,0.,0.,2.\n,1.,0.,1.\n"
+            "GRID,1,3,2.,90.,0.\nGRID,2,,0.,0.,0.\nGRID,3,,0.,0.,1.\nGRID,4,,1.,0.,0.\n"
+            "CORD1R,8,2,3,4\nGRID,5,8,1.,2.,3.\n")
+    m = _read(_deck(tmp_path, body))
+    np.testing.assert_allclose(m.coordinates([1, 5]), [[0.0, 2.0, 1.0], [1.0, 2.0, 3.0]], atol=1e-12)
+
+
+def test_constraints_in_a_rotated_displacement_system(tmp_path):
+    rot = "CORD2R,5,,0.,0.,0.,1.,0.,1.\n,2.,0.,0.\n"  # z tilted 45 degrees
+    ok = _read(_deck(tmp_path, rot + "GRID,1,,0.,0.,0.,5,123456\n", "ok.bdf"))
+    assert ok._spcs == [(1, (1,) * 6)]
+    with pytest.raises(ValueError, match=r"GRID 1 .*constrained components 3 on grid 1.*CD = 5"):
+        _read(_deck(tmp_path, rot + "GRID,1,,0.,0.,0.,5,3\n", "bad.bdf"))
+
+
+# ----------------------------------------------------- offsets and pins
+def test_offsets_are_rigid_arms(tmp_path):
+    body = MAT + PBAR + "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCONM2,8,2,,2.\n"
+    off = _read(_deck(tmp_path, body + "CBAR,7,1,1,2,0.,0.,1.\n,,,0.,0.,.1,0.,0.,.1\n", "off.bdf"))
+    arms = _read(_deck(tmp_path, body + "GRID,11,,0.,0.,.1\nGRID,12,,1.,0.,.1\n"
+                       "RBE2,21,1,123456,11\nRBE2,22,2,123456,12\nCBAR,7,1,11,12,0.,0.,1.\n", "arms.bdf"))
+    k1, m1, d1 = off.matrices()
+    k2, m2, d2 = arms.matrices()
+    assert d1.equals(d2)
+    np.testing.assert_allclose(k1.toarray(), k2.toarray(), rtol=1e-12, atol=1e-3)
+    np.testing.assert_allclose(m1.toarray(), m2.toarray(), rtol=1e-12, atol=1e-12)
+
+
+def test_pin_flags_release_the_end(tmp_path):
+    # one beam along x; PA = 56 frees both bending rotations at A: its
+    # stiffness on the grids is the static condensation of those two DOFs
+    # (a soft grounded spring kr holds node 1's rotations, so the model is not
+    # a mechanism; it adds kr to those diagonal terms)
+    kr = 1e3
+    body = (MAT + PBAR + "GRID,1,,0.,0.,0.\nGRID,2,,1.5,0.,0.\n"
+            f"PBUSH,5,K,0.,0.,0.,0.,{kr},{kr}\nCBUSH,6,5,1,,,,,0\n")
+    full = _read(_deck(tmp_path, body + "CBAR,7,1,1,2,0.,0.,1.\n", "full.bdf"))
+    pinned = _read(_deck(tmp_path, body + "CBAR,7,1,1,2,0.,0.,1.\n,56\n", "pin.bdf"))
+    k, _, _ = full.matrices()
+    k = k.toarray()
+    rel = [4, 5]  # ry, rz of node 1
+    k[rel, rel] -= kr  # the beam alone
+    keep = [i for i in range(12) if i not in rel]
+    cond = k[np.ix_(keep, keep)] - k[np.ix_(keep, rel)] @ np.linalg.solve(k[np.ix_(rel, rel)], k[np.ix_(rel, keep)])
+    red = guyan(pinned, [1, 2]).k
+    mask = np.ones(12, dtype=bool)
+    mask[rel] = False
+    np.testing.assert_allclose(red[np.ix_(mask, mask)], cond, rtol=1e-9, atol=1e-3)
+    # only the spring holds the released rotations
+    np.testing.assert_allclose(red[np.ix_(rel, rel)], kr * np.eye(2), rtol=1e-9)
+    np.testing.assert_allclose(red[np.ix_(rel, keep)], 0.0, atol=1e-3)
+
+
+# ------------------------------------------------------- rigid and masses
+def test_rbar_is_the_rbe2(tmp_path):
+    grids = "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\n"
+    a = _read(_deck(tmp_path, grids + "RBAR,5,1,2,123456,,,123456\n", "a.bdf"))
+    b = _read(_deck(tmp_path, grids + "RBAR,5,1,2,,123456,123,\n", "b.bdf"))
+    assert (a._rigids[5].independent, a._rigids[5].dependents, a._rigids[5].dofs) == (1, [2], (1,) * 6)
+    assert (b._rigids[5].independent, b._rigids[5].dependents, b._rigids[5].dofs) == (2, [1], (1, 1, 1, 0, 0, 0))
+    with pytest.raises(ValueError, match="RBAR 5 .*only an RBAR with all six"):
+        _read(_deck(tmp_path, grids + "RBAR,5,1,2,123,123,456,456\n", "c.bdf"))
+
+
+def test_scalar_and_6x6_masses(tmp_path):
+    body = ("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nPMASS,4,7.\nCMASS1,10,4,1,3\nCMASS2,11,2.5,2,1\n"
+            "PBUSH,5,K,1.,1.,1.,1.,1.,1.\nCBUSH,6,5,1,,,,,0\nCBUSH,7,5,2,,,,,0\n"
+            # CONM1: M11 M21 M22 M31 M32 / M33 M41 M42 M43 M44 M51 M52 M53 / M54 M55 M61 ... M66
+            "CONM1,12,2,,1.,0.,1.,0.,0.\n,1.,0.,0.,0.,.1,0.,0.,0.\n,0.,.2,0.,0.,0.,0.,0.,.3\n")
+    m = _read(_deck(tmp_path, body))
+    _, mm, dofs = m.matrices()
+    d = mm.toarray()
+    node, comp = dofs["node"].to_numpy(), dofs["component"].to_numpy()
+
+    def at(n, c):
+        return int(np.flatnonzero((node == n) & (comp == c))[0])
+
+    assert d[at(1, 3), at(1, 3)] == 7.0 and d[at(1, 1), at(1, 1)] == 0.0
+    np.testing.assert_allclose([d[at(2, c), at(2, c)] for c in range(1, 7)], [3.5, 1, 1, .1, .2, .3])
+    with pytest.raises(ValueError, match="between two DOFs"):
+        _read(_deck(tmp_path, "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCMASS2,11,2.5,1,1,2,1\n", "c2.bdf"))
+
+
+def test_spcadd_joins_sets(tmp_path):
+    body = "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nSPC1,1,123,1\nSPC1,2,456,2\nSPCADD,9,1,2\n"
+    m = _read(_deck(tmp_path, body))
+    assert sorted(m._spcs) == [(1, (1, 1, 1, 0, 0, 0)), (2, (0, 0, 0, 1, 1, 1))]
+
+
+@pytest.mark.parametrize("fields, e, g", [
+    ("2.1+11,,.3", 2.1e11, 2.1e11 / 2.6),
+    (",8.+10,.3", 2 * 1.3 * 8e10, 8e10),
+    ("2.1+11,8.+10,", 2.1e11, 8e10),
+])
+def test_mat1_blanks_follow_e_2_1_nu_g(tmp_path, fields, e, g):
+    body = f"MAT1,1,{fields},7850.\n" + PBAR + "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBAR,7,1,1,2,0.,0.,1.\n"
+    mat = _read(_deck(tmp_path, body))._beams[7].material
+    assert mat.e == pytest.approx(e, rel=1e-12) and mat.shear_modulus == pytest.approx(g, rel=1e-12)
+
+
+def test_pbar_with_blank_i2_is_a_plane_frame(tmp_path):
+    body = MAT + "PBAR,1,1,1.-3,2.-7,,4.-7\nGRID,1,,0.,0.,0.,,123456\nGRID,2,,1.,0.,0.,,35\nCBAR,7,1,1,2,0.,1.,0.\n"
+    m = _read(_deck(tmp_path, body))
+    assert m._beams[7].section.iy == 0.0
+    assert len(pf.modes(m, method="dense")) > 0
+
+
+# ------------------------------------------------------------- refusals
+@pytest.mark.parametrize("body, match", [
+    ("", r"holds no bulk-data cards"),
+    ("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nRBE3,5,,1,123,1.,123,2\n", r"RBE3 5 .*not read.*modes_from_nastran"),
+    ("GRID,1,,0.,0.,0.\nCQUAD4,9,1,1,1,1,1\n", r"CQUAD4 9 .*solid and shell.*modes_from_nastran"),
+    (MAT + "PBEND,3,1\nGRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBAR,7,3,1,2,0.,0.,1.\n",
+     r"property 3 is not in the file \(it is a PBEND card, which is not read\)"),
+    (MAT + "PBARL,1,1,,HAT\n,.1,.1,.01,.02\n", r"section type 'HAT' is not read"),
+    (MAT + "PBARL,1,1,,BOX\n,.1,.1,.01,.02\n", r"BOX with two wall thicknesses"),
+])
+def test_refused_with_what_to_do(tmp_path, body, match):
+    p = tmp_path / "r.bdf"
+    p.write_text("BEGIN BULK\n" + body + "ENDDATA\n")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", NastranWarning)
+        with pytest.raises(ValueError, match=match):
+            read_bdf(p)
+
+
+def test_solids_can_be_left_out_with_a_warning(tmp_path):
+    p = _deck(tmp_path, "GRID,1,,0.,0.,0.\nCQUAD4,9,1,1,1,1,1\nCTETRA,10,1,1,1,1,1\n")
+    with pytest.warns(NastranWarning, match=r"CQUAD4 x1, CTETRA x1"):
+        m = read_bdf(p, skip_solids=True)
+    assert m.n_nodes == 1
+
+
+def test_the_writer_keeps_cbar_and_cbeam_apart(tmp_path):
+    body = MAT + "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,2.,0.,0.\n" + PBAR + PBEAM.replace("PBEAM,1", "PBEAM,2")
+    body += "CBAR,7,1,1,2,0.,0.,1.\nCBEAM,8,2,2,3,0.,0.,1.\nCONM1,9,3,,1.,0.,1.,0.,0.\n,1.\n"
+    m = _read(_deck(tmp_path, body))
+    back = _read(pf.structure.write_bdf(m, tmp_path / "back.bdf"))
+    assert not back._beams[7].torsion_mass and back._beams[8].torsion_mass
+    np.testing.assert_allclose(back.matrices()[1].toarray(), m.matrices()[1].toarray(), rtol=1e-12)
