@@ -23,6 +23,7 @@ nav:
       - Correlation: correlation.md
       - Simulation: simulation.md
       - The study: study.md
+      - Sweeps: sweep.md
   - Architecture: architecture.md
   - Conventions: conventions.md
   - Benchmarks: benchmarks.md
@@ -34,6 +35,7 @@ nav:
       - Modes and correlation: reference/modes.md
       - Simulation: reference/simulate.md
       - Study: reference/study.md
+      - Sweeps: reference/sweep.md
 
 markdown_extensions:
   - toc:

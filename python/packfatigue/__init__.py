@@ -39,6 +39,7 @@ from .modes import (
     mac_matrix,
     modal_participation,
     modes,
+    modes_from_nastran,
     near_repeated_groups,
     pair_modes,
     pair_nodes,
@@ -58,6 +59,7 @@ from .simulate import (
     vehicle,
 )
 from .study import Study, StudyConfigError, StudyResult, repetitions_for_distance
+from .sweep import SweepResult, sweep
 
 __all__ = [
     "__version__",
@@ -74,6 +76,7 @@ __all__ = [
     "modes",
     "Modes",
     "modal_participation",
+    "modes_from_nastran",
     # simulation (exact LTI integrator)
     "simulate_modal",
     "simulate_lti",
@@ -111,4 +114,7 @@ __all__ = [
     "Study",
     "StudyResult",
     "StudyConfigError",
+    # sweeps and sensitivity (Dask distributed, SALib)
+    "sweep",
+    "SweepResult",
 ]

@@ -1,8 +1,11 @@
 """The ``packfatigue`` command.
 
 ``packfatigue damage FILE --beta 5`` prints the rainflow summary and the
-pseudo-damage of each channel of a CSV or .npy signal; ``--example`` uses
-the bundled example signal. Later commands (the study, modes) join here.
+pseudo-damage of each channel of a signal file (.csv, .npy, .mat, .uff,
+the formats a study reads); ``--example`` uses the bundled example signal.
+``packfatigue modes`` prints the modes of an example structure or of a
+Nastran bulk-data file; ``run`` and ``init`` run and write studies. Bad
+input is an error message and exit status 2, never a traceback.
 
 >>> from packfatigue.cli import build_parser
 >>> args = build_parser().parse_args(["run", "study.toml", "--out", "results"])
@@ -31,29 +34,33 @@ def _fmt(v: float) -> str:
     return f"{v:.6g}"
 
 
+def _repeats(text: str) -> int:
+    """``--repeats``: a whole number >= 1."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1 or n >= 2**63:
+        raise argparse.ArgumentTypeError(
+            f"must be a whole number of repetitions >= 1 (the load counted N times end to end); "
+            f"got {text!r}")
+    return n
+
+
 def _cmd_damage(args: argparse.Namespace) -> int:
     from .fatigue import RainflowCounter
+    from .fatigue.rainflow import check_beta, check_damage, check_hysteresis
     from .signals import example_signal_path, read_signal
 
     if args.example and args.file:
         raise ValueError("give either FILE or --example, not both")
     path = example_signal_path() if args.example else args.file
     if path is None:
-        raise ValueError("give a signal file (FILE, .csv or .npy) or --example")
+        raise ValueError("give a signal file (FILE: .csv, .npy, .mat or .uff) or --example")
+    check_beta(args.beta)
+    check_hysteresis(args.hysteresis)
     columns = args.columns.split(",") if args.columns else None
-    sig = read_signal(path, columns=columns)
-    unit = f"[unit^{args.beta:g}]"
-    print(f"signal: {path}")
-    print(
-        f"channels: {sig.data.shape[0]}, samples: {sig.data.shape[1]}"
-        + (f", sample interval: {sig.dt_s:g} s" if sig.dt_s else "")
-    )
-    print(
-        f"rainflow: four-point, residue={args.residue}, hysteresis={args.hysteresis:g}; "
-        f"pseudo-damage d = sum n S^beta, S = cycle {args.measure}, beta = {args.beta:g}"
-        + (f", load repeated {args.repeats} times" if args.repeats != 1 else "")
-    )
-    header = ("channel", "full cycles", "half cycles", "max range", f"pseudo-damage {unit}")
+    sig = read_signal(path, columns=columns, variable=args.variable)
     rows = []
     for k, name in enumerate(sig.names):
         if args.repeats == 1:
@@ -70,7 +77,21 @@ def _cmd_damage(args: argparse.Namespace) -> int:
                 as_signal(sig.data[k], ndims=(1,)), b, args.residue, args.hysteresis, args.repeats
             ))
             s["damage"] *= 1.0 if args.measure == "range" else 2.0**-b
+        check_damage(s["damage"], s["max_range"], args.beta, measure=args.measure,
+                     repeats=args.repeats, what=f" of channel {name}")
         rows.append((name, *(_fmt(s[key]) for key in ("full_cycles", "half_cycles", "max_range", "damage"))))
+    unit = f"[unit^{args.beta:g}]"
+    print(f"signal: {path}")
+    print(
+        f"channels: {sig.data.shape[0]}, samples: {sig.data.shape[1]}"
+        + (f", sample interval: {sig.dt_s:g} s" if sig.dt_s else "")
+    )
+    print(
+        f"rainflow: four-point, residue={args.residue}, hysteresis={args.hysteresis:g}; "
+        f"pseudo-damage d = sum n S^beta, S = cycle {args.measure}, beta = {args.beta:g}"
+        + (f", load repeated {args.repeats} times" if args.repeats != 1 else "")
+    )
+    header = ("channel", "full cycles", "half cycles", "max range", f"pseudo-damage {unit}")
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
     print("  ".join(h.rjust(w) for h, w in zip(header, widths)))
     for r in rows:
@@ -79,14 +100,34 @@ def _cmd_damage(args: argparse.Namespace) -> int:
 
 
 def _cmd_modes(args: argparse.Namespace) -> int:
-    from .modes import modes, plot_mode
-    from .structure import Model, example_battery, example_vehicle
+    from pathlib import Path
 
-    if not args.example:
-        raise ValueError("give --example battery|vehicle")
-    examples: dict[str, Callable[[], Model]] = {
-        "battery": example_battery, "vehicle": example_vehicle}
-    model = examples[args.example]()
+    from .modes import modes, plot_mode
+    from .structure import Model, example_battery, example_vehicle, read_bdf
+
+    if args.example and args.model:
+        raise ValueError("give either a Nastran file (MODEL) or --example, not both")
+    if not args.example and not args.model:
+        raise ValueError("give a Nastran bulk-data file (MODEL: .bdf, .dat, .nas) or "
+                         "--example battery|vehicle")
+    if args.model:
+        p = Path(args.model)
+        if p.is_dir():
+            raise ValueError(f"{p} is a directory; give a Nastran bulk-data file (.bdf, .dat, "
+                             ".nas)")
+        if not p.is_file():
+            raise FileNotFoundError(f"no Nastran file at {p}; give the path of a bulk-data file "
+                                    "(.bdf, .dat, .nas) or --example battery|vehicle")
+        from .structure.nastran import UNIT_SYSTEMS
+
+        if args.units not in UNIT_SYSTEMS:
+            raise ValueError(f"--units must be one of {', '.join(UNIT_SYSTEMS)} (the unit system "
+                             f"of {p.name}); got {args.units!r}")
+        model = read_bdf(p, units=args.units)
+    else:
+        examples: dict[str, Callable[[], Model]] = {
+            "battery": example_battery, "vehicle": example_vehicle}
+        model = examples[args.example]()
     md = modes(model, f_max_hz=None if args.n_modes else args.f_max, n_modes=args.n_modes)
     print(f"model: {model!r}")
     print(f"modes: {len(md)} ({md.method} solver), rigid-body: {int(md.is_rigid.sum())}")
@@ -115,9 +156,14 @@ def _add_modes_parser(sub) -> None:
     d = sub.add_parser(
         "modes",
         help="natural frequencies and mode shapes of a structure",
-        description="Modes of the example battery or vehicle; "
+        description="Modes of a Nastran bulk-data file or of the example battery or vehicle; "
         "prints the frequencies and saves a picture of the first flexible mode shapes.",
     )
+    d.add_argument("model", nargs="?", help="Nastran bulk-data file (.bdf, .dat, .nas), read by "
+                   "packfatigue.structure.read_bdf")
+    d.add_argument("--units", default="si",
+                   help="unit system of MODEL: si (m, kg, s; the default), mm-t-s (mm, tonne, s) "
+                   "or mm-kg-ms")
     d.add_argument("--example", choices=("battery", "vehicle"), help="use an example structure")
     d.add_argument("--f-max", type=float, default=200.0, help="highest frequency [Hz] (default 200)")
     d.add_argument("--n-modes", type=int, default=None, help="number of modes instead of --f-max")
@@ -138,8 +184,12 @@ def _side_by_side(table) -> str:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from .study import Study, StudyError, plot_worker
+    from pathlib import Path
 
+    from .study import Study, StudyError, plot_worker
+    from .study.result import check_writable, output_lock
+
+    out = Path(args.out).expanduser().absolute()
     if not args.no_report:
         plot_worker.prestart()  # its imports overlap the simulations
     try:
@@ -147,10 +197,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
             study = Study.from_toml(args.study)
         else:
             study = Study.reference() if args.reference else Study.default()
-        print(f"study: {args.study or 'the default study (packfatigue init to edit it)'}",
-              file=sys.stderr)
-        result = study.run(progress=not args.no_progress)
-        out = result.write(args.out, report=not args.no_report)
+        check_writable(out)  # before the simulations, not after them
+        with output_lock(out):  # a second run into the same --out is refused
+            print(f"study: {args.study or 'the default study (packfatigue init to edit it)'}",
+                  file=sys.stderr)
+            result = study.run(progress=not args.no_progress)
+            out = result.write(out, report=not args.no_report)
     except (StudyError, FileExistsError) as exc:
         print(f"packfatigue: error: {exc}", file=sys.stderr)
         return 2
@@ -181,6 +233,9 @@ def _cmd_init(args: argparse.Namespace) -> int:
     from .study import DEFAULT_TOML
 
     p = Path(args.path)
+    if p.is_dir():
+        raise ValueError(f"{p} is a directory; give the name of the study file to write, e.g. "
+                         f"{p / 'study.toml'}")
     if p.exists() and not args.force:
         raise ValueError(f"{p} exists; choose another name or pass --force to overwrite it")
     if args.reference:
@@ -234,11 +289,13 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser(
         "damage",
         help="rainflow summary and pseudo-damage of a signal file",
-        description="Rainflow-count each channel of a CSV or .npy signal and print its "
-        "pseudo-damage d = sum n_i S_i^beta.",
+        description="Rainflow-count each channel of a signal file (.csv, .npy, .mat, .uff) and "
+        "print its pseudo-damage d = sum n_i S_i^beta.",
     )
-    d.add_argument("file", nargs="?", help="signal file: .csv (header line, one column per "
-                   "channel, optional time column) or .npy (1-D, or channels x samples)")
+    d.add_argument("file", nargs="?", help="signal file: .csv (comma-separated, header line, "
+                   "one column per channel, optional time column), .npy (1-D, or channels x "
+                   "samples), .mat (a numeric variable, one channel per column) or .uff/.unv "
+                   "(type-58 data sets)")
     d.add_argument("--example", action="store_true", help="use the bundled example signal")
     d.add_argument("--beta", type=float, default=5.0, help="S-N exponent (default 5)")
     d.add_argument("--measure", choices=("range", "amplitude"), default="range",
@@ -247,12 +304,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="residue convention (default half, ASTM E1049-85)")
     d.add_argument("--hysteresis", type=float, default=0.0,
                    help="ignore reversals smaller than this, in signal units (default 0)")
-    d.add_argument("--repeats", type=int, default=1,
+    d.add_argument("--repeats", type=_repeats, default=1,
                    help="count the load repeated N times end to end (default 1)")
     d.add_argument("--columns", help="comma-separated CSV columns to count (default: all but time)")
+    d.add_argument("--variable", help="the .mat variable to count (default: the only one)")
     d.set_defaults(func=_cmd_damage)
     _add_modes_parser(sub)
     _add_study_parsers(sub)
+    from .sweep.command import add_parser as add_sweep_parser
+
+    add_sweep_parser(sub)
     return p
 
 
@@ -264,7 +325,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     try:
         return int(args.func(args))
-    except (ValueError, TypeError, FileNotFoundError) as exc:
+    except (ValueError, TypeError, FileNotFoundError, ImportError) as exc:
         print(f"packfatigue: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

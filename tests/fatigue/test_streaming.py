@@ -85,7 +85,8 @@ def test_damage_command_errors(tmp_path, capsys):
     assert "no signal file" in capsys.readouterr().err
     (tmp_path / "bad.csv").write_text("t,a\n0,1\n1,\n2,3\n")
     assert main(["damage", str(tmp_path / "bad.csv")]) == 2
-    assert "NaN at sample 1" in capsys.readouterr().err
+    # the empty cell on line 3 (sample 1) is named with its line, column and sample
+    assert "bad.csv:3: column 'a', sample 1: an empty cell" in capsys.readouterr().err
     assert main(["damage"]) == 2
     np.save(tmp_path / "c.npy", np.zeros(3, dtype=complex))
     assert main(["damage", str(tmp_path / "c.npy")]) == 2

@@ -122,3 +122,18 @@ def test_compare_psd_db_golden():
     assert third["db"].to_list() == pytest.approx([0.0] * 6, abs=1e-12)
     with pytest.raises(ValueError, match="shape"):
         stats.compare_psd(f, np.ones(3), ref)
+
+
+@pytest.mark.parametrize("k", [1e200, 1e-200, 1e300])
+def test_huge_and_tiny_values_give_the_statistics_of_the_signal_scaled(k):
+    # values whose squares do not fit a float64 (the measured file of 1e200 of
+    # issue 15 gave RuntimeWarnings, then "the signal is constant"): RMS
+    # scales with k, the shape statistics do not depend on it
+    x = 2.0 * _sine(20_000, 7)
+    both = np.vstack([x, x[::-1] + 0.5])
+    assert stats.rms(k * x) == pytest.approx(k * 2.0 / np.sqrt(2), rel=1e-12)
+    assert stats.kurtosis(k * x) == pytest.approx(-1.5, abs=1e-9)
+    assert stats.skewness(k * x) == pytest.approx(0.0, abs=1e-9)
+    assert stats.crest_factor(k * x) == pytest.approx(np.sqrt(2), rel=1e-9)
+    assert np.allclose(stats.kurtosis(k * both), stats.kurtosis(both), rtol=0, atol=1e-12)
+    assert np.allclose(stats.rms(k * both) / k, stats.rms(both), rtol=1e-12)

@@ -228,3 +228,24 @@ def test_a_shakers_own_attachment_nodes_are_named_there(files, no_simulation):
     msg = _problems(d, text)
     assert (f"{d / 'bad.toml'}:{_line(text, 'attachment_nodes = [41000148, 5]')}: [[shakers]] #1 "
             "(iso) attachment_nodes: node 5 is not in the battery model pack.bdf") in msg
+
+
+def test_cards_the_reader_skips_are_in_the_caveats(files, tmp_path):
+    import warnings
+
+    from packfatigue.structure import NastranWarning
+    from packfatigue.study.verdict import caveats
+
+    d, attach = files
+    text = (d / "models" / "pack.bdf").read_text()
+    (d / "models" / "pack_eigrl.bdf").write_text(text.replace("BEGIN BULK", "BEGIN BULK\nEIGRL,10,,,12\nPARAM,GRDPNT,0"))
+    p = d / "skipped.toml"
+    p.write_text(_toml(_file_structure(attach, battery='"models/pack_eigrl.bdf"')))
+    study = Study.from_toml(p)
+    with warnings.catch_warnings(record=True) as shown:
+        warnings.simplefilter("always")
+        prep = study_prepare.prepare(study)
+    # still shown once, and kept for the report
+    assert sum(issubclass(w.category, NastranWarning) for w in shown) == 1
+    notes = [c for c in caveats(study, prep) if c.startswith("models: ")]
+    assert len(notes) == 1 and "EIGRL x1" in notes[0] and "PARAM,GRDPNT x1" in notes[0]

@@ -49,6 +49,27 @@ def _segment_integral(f1: np.ndarray, p1: np.ndarray, f2: np.ndarray, b: np.ndar
     return p1 * f1 * ratio
 
 
+#: Spellings of the PSD units a profile file's ``# unit:`` line may use
+#: (compared without spaces, in lower case).
+PSD_UNIT_SPELLINGS: dict[str, str] = {
+    **{k: "g^2/Hz" for k in ("g^2/hz", "g2/hz", "g**2/hz", "g\u00b2/hz")},
+    **{k: "(m/s^2)^2/Hz" for k in (
+        "(m/s^2)^2/hz", "(m/s2)^2/hz", "(m/s2)2/hz", "(m/s**2)**2/hz", "(m/s\u00b2)\u00b2/hz",
+        "m^2/s^4/hz", "m2/s4/hz", "m**2/s**4/hz", "m\u00b2/s\u2074/hz", "m^2s^-4/hz",
+        "m^2/(s^4hz)", "m^2/s^3", "m2/s3")},
+}
+
+
+def psd_unit(text: str) -> str | None:
+    """The PSD unit a text names (``"g2/Hz"`` -> ``"g^2/Hz"``), or None.
+
+    >>> from packfatigue.excitation.psd import psd_unit
+    >>> psd_unit("G^2/Hz"), psd_unit("m2/s4/Hz"), psd_unit("mm^2/Hz")
+    ('g^2/Hz', '(m/s^2)^2/Hz', None)
+    """
+    return PSD_UNIT_SPELLINGS.get("".join(str(text).split()).lower())
+
+
 class PsdProfile:
     """A PSD profile given by breakpoints joined by straight lines on
     log-log axes.
@@ -319,15 +340,29 @@ class PsdProfile:
 
         The file has a header line and two numeric columns, frequency [Hz]
         first, then PSD. Lines starting with ``#`` are comments; comments of
-        the form ``# key: value`` become `meta` (``# unit: g^2/Hz``
-        sets the unit, ``# name: ...`` the name). This is the way to load
-        the licensed table of a standard you hold.
+        the form ``# key: value`` become `meta` (``# name: ...`` sets the
+        name). This is the way to load the licensed table of a standard you
+        hold.
+
+        **The unit** of the PSD column is g^2/Hz unless a ``# unit:`` line
+        says otherwise: ``# unit: g^2/Hz`` or ``# unit: (m/s^2)^2/Hz``
+        (also written ``g2/Hz``, ``(m/s2)^2/Hz``, ``m^2/s^4/Hz``). Any other
+        unit, or a ``# units:`` line, is refused with the file and line.
 
         Parameters
         ----------
         path : str or Path
         unit : str, optional
             Overrides the file's ``# unit:`` line (default ``"g^2/Hz"``).
+
+        Examples
+        --------
+        >>> from pathlib import Path
+        >>> import packfatigue as pf
+        >>> lines = ["# unit: m^2/s^4/Hz", "freq_hz,psd", "10,1.0", "100,1.0"]
+        >>> _ = Path("ms2.csv").write_text(chr(10).join(lines))
+        >>> pf.PsdProfile.from_csv("ms2.csv").unit
+        '(m/s^2)^2/Hz'
         """
         p = Path(path)
         if not p.exists():
@@ -335,6 +370,7 @@ class PsdProfile:
         meta: dict[str, str] = {}
         rows: list[tuple[float, float]] = []
         header_seen = False
+        unit_at: tuple[str, int] | None = None
         for lineno, raw in enumerate(p.read_text().splitlines(), start=1):
             line = raw.strip()
             if not line:
@@ -344,6 +380,8 @@ class PsdProfile:
                 if ":" in body:
                     k, v = body.split(":", 1)
                     meta[k.strip()] = v.strip()
+                    if k.strip().lower() in ("unit", "units"):
+                        unit_at = (k.strip(), lineno)
                 continue
             cells = [c.strip() for c in line.split(",")]
             if not header_seen:
@@ -360,7 +398,15 @@ class PsdProfile:
                 raise ValueError(f"{p}:{lineno}: not two numbers: {raw!r}") from None
         if not rows:
             raise ValueError(f"{p} holds no breakpoints (two numeric columns: freq_hz, psd)")
-        u = unit or meta.pop("unit", "g^2/Hz")
+        if unit_at is not None and unit_at[0] != "unit":
+            raise ValueError(f"{p}:{unit_at[1]}: '# {unit_at[0]}:' is not read; write the line "
+                             f"'# unit: {meta[unit_at[0]]}' (the PSD is in g^2/Hz without it)")
+        got = unit or meta.pop("unit", "g^2/Hz")
+        u = psd_unit(got)
+        if u is None:
+            at = f"{p}:{unit_at[1]}" if unit is None and unit_at is not None else str(p)
+            raise ValueError(f"{at}: unknown PSD unit {got!r}; use g^2/Hz (the default without a "
+                             "'# unit:' line) or (m/s^2)^2/Hz, or convert the values first")
         meta.pop("unit", None)
         name = meta.pop("name", None) or p.stem
         arr = np.array(rows)

@@ -13,6 +13,9 @@ no quantisation of the signal). The conventions are in ``docs/fatigue.md``:
   ignored.
 * ``repeats=N``: the load repeated ``N`` times end to end, counted exactly
   (as ``np.tile(x, N)``) at the cost of about one block.
+* A pseudo-damage that overflows a float64 (``S**beta`` above 1.8e308) is
+  refused with `DamageOverflowError` (a ``ValueError``) that says what to
+  change, never returned as inf or NaN.
 """
 
 from __future__ import annotations
@@ -32,6 +35,8 @@ __all__ = [
     "pseudo_damage",
     "rainflow_matrix",
     "RainflowMatrix",
+    "DamageOverflowError",
+    "check_damage",
 ]
 
 Residue = Literal["half", "discard", "full"]
@@ -50,6 +55,62 @@ CYCLE_SCHEMA = {
     "start": pl.Int64,
     "end": pl.Int64,
 }
+
+
+#: The smallest normal float64.
+TINY = float(np.finfo(np.float64).tiny)
+
+
+class DamageOverflowError(ValueError):
+    """A pseudo-damage that does not fit in a float64: ``S**beta`` overflows
+    (above 1.8e308) or, for cycles that are not zero, underflows to 0.
+    ``channel`` is the channel (None for one signal), ``max_s`` the
+    largest cycle's S, ``log10_s_beta`` the base-10 logarithm of its
+    ``S**beta``, ``overflow`` False for an underflow."""
+
+    def __init__(self, message: str, channel: int | None = None, max_s: float = 0.0,
+                 log10_s_beta: float = 0.0, overflow: bool = True):
+        super().__init__(message)
+        self.channel = channel
+        self.max_s = max_s
+        self.log10_s_beta = log10_s_beta
+        self.overflow = overflow
+
+
+def check_damage(d: float, max_range: float, beta: float, *, measure: str = "range",
+                 repeats: int = 1, channel: int | None = None, what: str = "",
+                 underflow: bool = False) -> float:
+    """``d``, the pseudo-damage of cycles of ranges up to ``max_range``, if it
+    fits in a float64; else `DamageOverflowError` saying what to change.
+    With ``underflow``, a zero ``d`` whose largest cycle's ``S**beta`` is
+    below the smallest float (not a zero load) is refused too.
+
+    >>> from packfatigue.fatigue.rainflow import check_damage
+    >>> check_damage(32.0, 2.0, 5.0)
+    32.0
+    >>> try:
+    ...     check_damage(float("inf"), 10.0, 400.0)
+    ... except ValueError as e:
+    ...     print(e)  # doctest: +ELLIPSIS
+    the pseudo-damage overflows: cycles of range up to 10 give S**beta up to 1e+400 ...
+    """
+    s = float(max_range) * (0.5 if measure == "amplitude" else 1.0)
+    ch = "" if channel is None else f" of channel {channel}"
+    log_s = beta * np.log10(s) if s > 0 else -np.inf
+    reps = f", repeated {repeats} times" if repeats != 1 else ""
+    if not np.isfinite(d):
+        raise DamageOverflowError(
+            f"the pseudo-damage{what or ch} overflows: cycles of {measure} up to {s:.3g}{reps} "
+            f"give S**beta up to 1e{log_s:+.0f} (beta = {beta:g}), beyond the largest float "
+            "(1.8e+308); give a smaller beta (S-N slopes are about 3 to 15) or the signal in a "
+            "larger unit (x / c has the pseudo-damage d / c**beta)", channel, s, log_s)
+    if underflow and d == 0.0 and s > 0 and log_s < np.log10(TINY):
+        raise DamageOverflowError(
+            f"the pseudo-damage{what or ch} underflows to 0: cycles of {measure} up to {s:.3g} "
+            f"give S**beta of 1e{log_s:+.0f} at most (beta = {beta:g}), below the smallest "
+            "float (2.2e-308); give a smaller beta or the signal in a smaller unit (x * c has "
+            "the pseudo-damage d * c**beta)", channel, s, log_s, overflow=False)
+    return float(d)
 
 
 def check_beta(beta: Any) -> float:
@@ -215,10 +276,24 @@ def pseudo_damage(
     h = check_hysteresis(hysteresis)
     a = as_signal(x)
     scale = 1.0 if measure == "range" else 2.0**-b
+
+    def halved(v: np.ndarray) -> Any:  # the amplitudes counted themselves: S / 2 may fit
+        return _core.pseudo_damage_1d(np.ascontiguousarray(v * 0.5), b, residue, h, n)["damage"]
+
     if a.ndim == 1:
-        return _core.pseudo_damage_1d(a, b, residue, h, n)["damage"] * scale
-    out = _core.pseudo_damage_2d(a, b, residue, h, n)
-    return out * scale
+        st = _core.pseudo_damage_1d(a, b, residue, h, n)
+        d = st["damage"] * scale
+        if measure == "amplitude" and not (np.isfinite(d) and scale >= TINY):
+            d = halved(a)
+        return check_damage(d, st["max_range"], b, measure=measure, repeats=n)
+    out = _core.pseudo_damage_2d(a, b, residue, h, n) * scale
+    redo = ~np.isfinite(out) | (measure == "amplitude" and scale < TINY)
+    for c in np.flatnonzero(redo):
+        if measure == "amplitude":
+            out[c] = halved(a[c])
+        lo, hi = _core.finite_min_max(a[c]) if a.shape[1] else (0.0, 0.0)
+        check_damage(out[c], hi - lo, b, measure=measure, repeats=n, channel=int(c))
+    return out
 
 
 @dataclass(frozen=True)

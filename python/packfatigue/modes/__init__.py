@@ -20,6 +20,7 @@ from .correlation import (
     pair_modes,
     subspace_mac,
 )
+from .nastran_results import modes_from_nastran
 from .nodes import pair_nodes
 from .plots import plot_mac, plot_mode
 from .reduction import Reduced, craig_bampton, guyan
@@ -29,6 +30,7 @@ __all__ = [
     "Modes",
     "modes",
     "modal_participation",
+    "modes_from_nastran",
     "Reduced",
     "guyan",
     "craig_bampton",

@@ -1,5 +1,5 @@
-"""Signals: load histories read from files (CSV, NPY; MAT and UFF through the
-study) and their statistics (RMS, skewness, kurtosis, crest factor, Welch
+"""Signals: load histories read from files (CSV, NPY, MAT and UFF type-58,
+the formats a study reads) and their statistics (RMS, skewness, kurtosis, crest factor, Welch
 PSD and PSD comparison in bands).
 
 Time histories are float64 arrays shaped ``(n_channels, n_samples)`` (or

@@ -6,7 +6,10 @@ Every function takes one signal shaped ``(n_samples,)`` or several shaped
 channels are handled at once (a 1-D input gives a float, a 2-D input one
 value per channel). NaN or inf samples are refused with a ``ValueError``
 (never a NaN result); so are empty signals, and constant ones where the
-statistic divides by the standard deviation.
+statistic divides by the standard deviation. Values whose squares (or
+fourth powers) would overflow or underflow a float64, such as 1e200, are
+scaled by their largest magnitude first: the statistics come out right,
+never inf, NaN or "constant".
 
 Definitions (population moments, no bias correction)::
 
@@ -46,6 +49,22 @@ def _out(v: np.ndarray) -> Any:
     return float(v) if np.ndim(v) == 0 else v
 
 
+def _scaled(a: np.ndarray, limit: float) -> tuple[np.ndarray, np.ndarray | float]:
+    """``a`` divided by its largest magnitude per channel when that is above
+    ``limit`` or below ``1 / limit`` (its powers would not fit a float64),
+    and the divisor; else ``a`` itself (the same bits) and 1."""
+    m = np.max(np.abs(a), axis=-1, keepdims=True) if a.size else np.ones(a.shape[:-1] + (1,))
+    if not np.any((m > limit) | ((m < 1.0 / limit) & (m > 0))):
+        return a, 1.0
+    k = np.where(m > 0, m, 1.0)
+    return a / k, k[..., 0]
+
+
+def _rms(a: np.ndarray) -> np.ndarray:
+    b, k = _scaled(a, 1e150)
+    return np.sqrt(np.mean(b * b, axis=-1)) * k
+
+
 def rms(x: npt.ArrayLike) -> Any:
     """Root mean square along the last axis (not mean-removed).
 
@@ -64,11 +83,11 @@ def rms(x: npt.ArrayLike) -> Any:
     >>> stats.rms([3.0, -3.0, 3.0, -3.0])
     3.0
     """
-    a = _checked(x)
-    return _out(np.sqrt(np.mean(a * a, axis=-1)))
+    return _out(_rms(_checked(x)))
 
 
 def _central(a: np.ndarray, name: str) -> tuple[np.ndarray, np.ndarray]:
+    a = _scaled(a, 1e70)[0]  # the moments' ratios do not depend on the scale
     d = a - a.mean(axis=-1, keepdims=True)
     m2 = np.mean(d * d, axis=-1)
     scale = np.max(np.abs(a), axis=-1)
@@ -141,7 +160,7 @@ def crest_factor(x: npt.ArrayLike) -> Any:
     1.0
     """
     a = _checked(x)
-    r = np.sqrt(np.mean(a * a, axis=-1))
+    r = _rms(a)
     if np.any(r == 0):
         raise ValueError("the signal is all zeros: its crest factor is undefined")
     return _out(np.max(np.abs(a), axis=-1) / r)

@@ -35,6 +35,7 @@ from ..excitation import standards
 from ..structure.nastran import UNIT_SYSTEMS
 from .errors import StudyConfigError
 from .keylines import KeyLines
+from .mode_files import mode_file_problems
 
 #: The default study, as ``packfatigue init`` writes it (commented TOML).
 DEFAULT_TOML: str = (resources.files("packfatigue") / "data" / "default_study.toml").read_text(
@@ -69,9 +70,11 @@ SECTIONS: dict[str, dict[str, Field]] = {
     "structure": {
         "vehicle": Field("str"),
         "vehicle_units": Field("str", choices=tuple(UNIT_SYSTEMS)),
+        "vehicle_modes": Field("str", optional=True),  # a SOL 103 result file (study/mode_files.py)
         "hardpoints": Field("int_list", optional=True),
         "battery": Field("str"),
         "battery_units": Field("str", choices=tuple(UNIT_SYSTEMS)),
+        "battery_modes": Field("str", optional=True),
         "attachment_nodes": Field("node_list", optional=True),
         "measuring_nodes": Field("int_list"),
     },
@@ -448,6 +451,11 @@ def validate(raw: dict[str, Any], *, source: Path | None = None, text: str | Non
             if p.suffix.lower() in (".npy", ".mat") and "sample_interval_s" not in out:
                 ctx.add(t, None, _label(t, None, nm),
                         f"a {p.suffix} file has no time axis; give sample_interval_s [s]")
+            if "profile" in s:  # the measured file replaces the simulation of a profile
+                ctx.add(t, "profile", _label(t, "profile", nm), "give measured (accelerations "
+                        "measured on the shaker) or profile (a PSD to simulate), not both: the "
+                        "profile would be ignored; remove one of the two keys")
+            out.pop("profile", None)  # not the default's either: to_dict/to_toml round-trip
         elif "profile" in out:
             out["profile"] = _check_profile(ctx, t, nm, out["profile"], source)
         if "simulated_s" in out and "duration_per_axis_h" in out:
@@ -479,6 +487,8 @@ def validate(raw: dict[str, Any], *, source: Path | None = None, text: str | Non
             ctx.add(ts, k, _label(ts, k), f"no Nastran file at {p}; give the path of a bulk-data "
                     "file (relative to the study file) or \"example\"")
         st[k] = str(p)
+    for k, msg in mode_file_problems(st, source):
+        ctx.add(ts, k, _label(ts, k), msg)
     hp = st.get("hardpoints")
     if hp is not None:
         if len(hp) != 4 or len(set(hp)) != 4:

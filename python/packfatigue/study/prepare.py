@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import difflib
 import inspect
-from dataclasses import dataclass, replace
+import warnings
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, cast
 
@@ -25,7 +26,8 @@ import polars as pl
 from ..excitation import standards
 from ..excitation.psd import PsdProfile
 from ..simulate.vehicle import Vehicle, default_vehicle
-from ..structure import example_battery, read_bdf
+from ..structure import NastranWarning, example_battery, read_bdf
+from . import checks, mode_files
 from . import config as schema
 from .errors import StudyConfigError, StudyError
 from .fixtures import build_fixture
@@ -33,7 +35,7 @@ from .measured import read_measured
 from .spec import StudyLike
 from .usage import repetitions_for_distance
 
-__all__ = ["Prepared", "prepare", "node_list", "vehicle_of", "stage_rng", "shaker_profiles",
+__all__ = ["Prepared", "prepare", "node_list", "vehicle_of", "stage_rng", "shaker_profiles", "usage_table",
            "output_stride",
            "split_duration"]
 
@@ -58,6 +60,9 @@ class Prepared:
     fs_hz: float
     shaker_durations_s: list[list[float]]  # per shaker test: each profile's duration [s]
     fixtures: list[Any]         # per shaker test: its Fixture, or None (measured)
+    vehicle_modes: Any = None   # [structure] vehicle_modes, battery_modes: modes read from
+    battery_modes: Any = None   # Nastran results (study/mode_files.py), or None
+    notes: list[str] = field(default_factory=list)  # what the readers skipped, for the caveats
 
 
 def node_list(model: Any, spec: list[Any], what: str) -> tuple[list[int], list[str]]:
@@ -72,6 +77,11 @@ def node_list(model: Any, spec: list[Any], what: str) -> tuple[list[int], list[s
                     f"; the groups are {sorted(model.groups)}" if model.groups else \
                     " (a model read from a Nastran file has no node groups: give node IDs)"
                 bad.append(f"{what}: {model.name} has no node group {item!r}{hint}")
+                continue
+            lost = [int(n) for n in model.groups[item] if int(n) not in ids]
+            if lost:  # a group of the example against the grids of a result file
+                bad.append(f"{what}: node group {item!r} holds node(s) {lost[:5]} that are not "
+                           f"in the {model.name}")
                 continue
             out += [int(n) for n in model.groups[item]]
         elif int(item) not in ids:
@@ -127,6 +137,22 @@ def output_stride(study: StudyLike, fs_hz: float) -> int:
 
 
 def prepare(study: StudyLike) -> Prepared:
+    """Build and check everything a study needs before any simulation; what
+    the Nastran reader skipped (its `NastranWarning`, still shown) goes
+    into ``notes`` for the report's caveats."""
+    caught: list[warnings.WarningMessage] = []
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", NastranWarning)
+            prep = _prepare(study)
+    finally:
+        for w in caught:  # shown as before
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    prep.notes = [f"models: {w.message}" for w in caught if issubclass(w.category, NastranWarning)]
+    return prep
+
+
+def _prepare(study: StudyLike) -> Prepared:
     cfg = study.config
     lines = schema.KeyLines(study.text)
     src = study.source
@@ -139,20 +165,31 @@ def prepare(study: StudyLike) -> Prepared:
     st = cfg["structure"]
     ts = ("structure",)
     vehicle, vmodel, battery = None, None, None
+    vehicle_modes = battery_modes = None
     try:
-        if st["vehicle"] != "example":
+        if st.get("vehicle_modes"):  # the deck gives the geometry only
+            vehicle_modes, vmodel = mode_files.load(st, "vehicle")
+        elif st["vehicle"] != "example":
             vmodel = read_bdf(st["vehicle"], units=st["vehicle_units"],
                               name=f"vehicle model {Path(st['vehicle']).name}")
+    except mode_files.ModeFileError as exc:
+        problems.append(where(ts, "vehicle_modes") + str(exc))
     except ValueError as exc:
         problems.append(where(ts, "vehicle") + f"[structure] key 'vehicle': the Nastran file "
                         f"cannot be read: {exc}")
     else:
-        vehicle, vmodel, bad = vehicle_of(vmodel, st.get("hardpoints"),
+        vehicle, vmodel, bad = vehicle_of(vmodel, mode_files.hardpoints(st),
                                           cfg["vehicle"]["corner_model"])
         problems += [where(ts, "hardpoints") + b for b in bad]
     try:
-        battery = example_battery() if st["battery"] == "example" else read_bdf(
-            st["battery"], units=st["battery_units"], name=f"battery model {Path(st['battery']).name}")
+        if st.get("battery_modes"):
+            battery_modes, battery = mode_files.load(st, "battery")
+        else:
+            battery = example_battery() if st["battery"] == "example" else read_bdf(
+                st["battery"], units=st["battery_units"],
+                name=f"battery model {Path(st['battery']).name}")
+    except mode_files.ModeFileError as exc:
+        problems.append(where(ts, "battery_modes") + str(exc))
     except ValueError as exc:
         problems.append(where(ts, "battery") + f"[structure] key 'battery': the Nastran file "
                         f"cannot be read: {exc}")
@@ -192,6 +229,7 @@ def prepare(study: StudyLike) -> Prepared:
         except (ValueError, FileNotFoundError) as exc:
             problems.append(where(t, "profile") + f"[[shakers]] #{i + 1} profile: {exc}")
             seq = None
+        problems += [where(t, k) + m for k, m in checks.profile_problems(sh, i, seq or [])]
         profiles.append(seq)
     fmax = float(cfg["modes"]["f_max_hz"])
     exc_hz = max([p.f_max_hz for seq in profiles if seq for p in seq], default=fmax)
@@ -218,24 +256,20 @@ def prepare(study: StudyLike) -> Prepared:
         durations.append(r["length_m"] / (r["speed_kmh"] / 3.6))
     usage = None
     try:
-        rows = {"road": [r["name"] for r in cfg["roads"]],
-                "speed_kmh": [float(r["speed_kmh"]) for r in cfg["roads"]],
-                "track_length_m": [float(r["length_m"]) for r in cfg["roads"]]}
-        if all("proving_ground_km" in r for r in cfg["roads"]):
-            rows["proving_ground_km"] = [float(r["proving_ground_km"]) for r in cfg["roads"]]
-        else:
-            rows["share_percent"] = [float(r["share_percent"]) for r in cfg["roads"]]
-        usage = repetitions_for_distance(
-            pl.DataFrame(rows), target_km=cfg["usage"]["target_km"],
-            share_decimals=cfg["usage"]["share_decimals"], km_decimals=cfg["usage"]["km_decimals"])
+        usage = usage_table(cfg)
     except (ValueError, TypeError) as exc:
         problems.append(where(("roads", 0), None) + f"[[roads]] usage: {exc}")
     for i, sh in enumerate(cfg["shakers"]):
         if "measured" in sh:
             try:
-                read_measured(sh, len(nodes), check_only=True)
+                acc, _ = read_measured(sh, len(nodes), check_only=True)
             except (ValueError, StudyError, FileNotFoundError) as exc:
                 problems.append(where(("shakers", i), "measured") + f"[[shakers]] #{i + 1}: {exc}")
+                continue
+            names = [f"{k} (node {n})" for k, n in enumerate(nodes)]
+            problems += [where(("shakers", i), k) + f"[[shakers]] #{i + 1} ({sh['name']}) key "
+                         f"'measured': {m}" for k, m in checks.measured_damage_problems(
+                             acc, cfg["damage"], names)]
     shaker_s = [[] if not seq else split_duration(float(sh["duration_per_axis_h"]) * 3600.0, seq)
                 for sh, seq in zip(cfg["shakers"], profiles)]
     for i, (sh, own) in enumerate(zip(cfg["shakers"], shaker_s)):
@@ -245,6 +279,7 @@ def prepare(study: StudyLike) -> Prepared:
                 f"duration_per_axis_h; the shortest lasts {min(own):g} s, less than the simulated "
                 f"block (simulated_s = {float(sh['simulated_s']):g} s): shorten simulated_s or "
                 "lengthen duration_per_axis_h"))
+    problems += [where(("modes",), k) + m for k, m in checks.modes_problems(cfg["modes"])]
     try:
         output_stride(study, fs)
     except StudyConfigError as exc:
@@ -253,7 +288,22 @@ def prepare(study: StudyLike) -> Prepared:
         raise StudyConfigError(problems)
     assert usage is not None
     return Prepared(vehicle, battery, built, durations, usage, profiles, attachments, fs, shaker_s,
-                    fixtures)
+                    fixtures, vehicle_modes=vehicle_modes, battery_modes=battery_modes)
+
+
+def usage_table(cfg: dict[str, Any]) -> pl.DataFrame:
+    """The repetitions of each road for the target distance
+    (`packfatigue.repetitions_for_distance` on the study's roads and usage)."""
+    rows = {"road": [r["name"] for r in cfg["roads"]],
+            "speed_kmh": [float(r["speed_kmh"]) for r in cfg["roads"]],
+            "track_length_m": [float(r["length_m"]) for r in cfg["roads"]]}
+    if all("proving_ground_km" in r for r in cfg["roads"]):
+        rows["proving_ground_km"] = [float(r["proving_ground_km"]) for r in cfg["roads"]]
+    else:
+        rows["share_percent"] = [float(r["share_percent"]) for r in cfg["roads"]]
+    return repetitions_for_distance(
+        pl.DataFrame(rows), target_km=cfg["usage"]["target_km"],
+        share_decimals=cfg["usage"]["share_decimals"], km_decimals=cfg["usage"]["km_decimals"])
 
 
 def shaker_profiles(spec: str | list[str], axis: str = "z") -> list[PsdProfile]:

@@ -172,9 +172,11 @@ def write_report(res: ResultLike, out: Path) -> Path:
     # inputs
     d = cfg["damage"]
     st = cfg["structure"]
+    src = {k: html.escape(st[k]) + (f" (modes from {html.escape(st[k + '_modes'])})"
+                                     if st.get(k + "_modes") else "") for k in ("vehicle", "battery")}
     parts.append('<h2 id="inputs">Inputs</h2><ul>'
-                 f"<li>vehicle: {html.escape(st['vehicle'])}; battery: "
-                 f"{html.escape(st['battery'])}; measuring nodes: "
+                 f"<li>vehicle: {src['vehicle']}; battery: "
+                 f"{src['battery']}; measuring nodes: "
                  f"{', '.join(str(n) for n in st['measuring_nodes'])}</li>"
                  f"<li>modes up to {cfg['modes']['f_max_hz']:g} Hz, damping ratio "
                  f"{cfg['modes']['damping_ratio']:g}</li>"

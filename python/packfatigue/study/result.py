@@ -1,6 +1,8 @@
 """What a study run gives (`StudyResult`): the tables, the loads and
 the stage timings, and how they are written to a directory (atomically: a
-failure leaves a previous report intact and no half-written one).
+failure leaves a previous report intact and no half-written one; one run at
+a time, under a lock file beside the directory; a directory that cannot be
+written is refused before any work by `check_writable`).
 
 >>> import packfatigue as pf
 >>> res = pf.Study.default().run()
@@ -15,8 +17,11 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import socket
 import tempfile
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -25,13 +30,14 @@ import polars as pl
 
 from .._version import __version__
 from ..reference import KM_PER_MILE
+from .errors import StudyError
 from .loads import Load
 from .reference_study import compare, is_comparable
 from .spec import StudyLike
 from .stages import StudyModes
 from .verdict import Verdict, build_verdict
 
-__all__ = ["StudyResult", "RUN_FILE"]
+__all__ = ["StudyResult", "RUN_FILE", "check_writable", "output_lock", "lock_path"]
 
 #: File in an output directory that marks it as written by packfatigue (an
 #: existing directory is only ever replaced when it holds this file).
@@ -168,23 +174,32 @@ class StudyResult:
         -------
         pathlib.Path
             ``out_dir``, absolute.
+
+        Raises
+        ------
+        FileExistsError
+            ``out_dir`` is a file, or a directory not written by packfatigue.
+        StudyError
+            ``out_dir`` cannot be written (`check_writable`), or another
+            run is writing it (`output_lock`).
         """
         out = Path(out_dir).expanduser().absolute()
-        check_replaceable(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
-        try:
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it private
-            t0 = time.perf_counter()
-            self._write_into(tmp, report)
-            self.timings["report"] = time.perf_counter() - t0
-            (tmp / RUN_FILE).write_text(json.dumps(self.run_info(), indent=2) + "\n")
-            swap_into_place(tmp, out)
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)
-            raise
+        check_writable(out)
+        with output_lock(out):
+            check_replaceable(out)
+            tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+            try:
+                umask = os.umask(0)
+                os.umask(umask)
+                os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it private
+                t0 = time.perf_counter()
+                self._write_into(tmp, report)
+                self.timings["report"] = time.perf_counter() - t0
+                (tmp / RUN_FILE).write_text(json.dumps(self.run_info(), indent=2) + "\n")
+                swap_into_place(tmp, out)
+            except BaseException:
+                shutil.rmtree(tmp, ignore_errors=True)
+                raise
         return out
 
     def _write_into(self, d: Path, with_report: bool = True) -> None:
@@ -233,3 +248,159 @@ def swap_into_place(tmp: Path, out: Path) -> None:
         os.replace(old, out)
         raise
     shutil.rmtree(old, ignore_errors=True)
+
+
+def check_writable(out: Path) -> None:
+    """Refuse, before any work, an output directory that `StudyResult.write`
+    could not write: a file or a foreign directory (`FileExistsError`), a
+    mount point (the new report is made beside it and moved into place,
+    which cannot replace a mount point) or a location that cannot be
+    written (`StudyError`). Nothing is left behind.
+
+    >>> from pathlib import Path
+    >>> from packfatigue.study.result import check_writable
+    >>> check_writable(Path("packfatigue-out").absolute())  # here: fine
+    """
+    out = Path(out).expanduser().absolute()
+    check_replaceable(out)
+    if out.exists() and os.path.ismount(out):
+        raise StudyError(
+            f"{out} is a mount point; packfatigue writes a report beside the output directory "
+            "and moves it into place, which cannot replace a mount point: give a directory "
+            f"inside it (--out {out / 'packfatigue-out'})")
+    base = out.parent
+    while not base.exists() and base != base.parent:
+        base = base.parent
+    if not base.is_dir():
+        raise StudyError(f"cannot write {out}: {base} is a file, not a directory; choose "
+                         "another output directory (--out DIR)")
+    try:
+        Path(tempfile.mkdtemp(prefix=f".{out.name}.probe-", dir=base)).rmdir()
+    except OSError as exc:
+        raise StudyError(
+            f"cannot write {out}: {base} is not writable ({exc.strerror or exc}); choose an "
+            "output directory you can write (--out DIR)") from None
+
+
+def lock_path(out: Path) -> Path:
+    """The lock file of an output directory: ``.<name>.lock`` beside it."""
+    return out.parent / f".{out.name}.lock"
+
+
+def _start_time(pid: int) -> str | None:
+    """When a process started (Linux: /proc/<pid>/stat field 22), to tell a
+    live lock holder from a new process that reuses its pid; None elsewhere."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    return stat.rpartition(")")[2].split()[19]
+
+
+def _holder(lock: Path) -> tuple[int, str, str | None] | None:
+    """(pid, host, start time) written in a lock file; None if unreadable."""
+    try:
+        fields = lock.read_text().split()
+        return int(fields[0]), fields[1], (fields[2] if len(fields) > 2 else None)
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def _alive(pid: int, host: str, start: str | None) -> bool:
+    if host != socket.gethostname():
+        return True  # cannot tell: another machine's run
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        pass  # another user's live process
+    now = _start_time(pid)
+    return start is None or now is None or now == start
+
+
+@contextmanager
+def output_lock(out: Path) -> Iterator[Path]:
+    """Hold the lock of output directory ``out`` (`lock_path`) while a run
+    writes it: the lock file is created exclusively and holds this
+    process's pid, host and start time. Another run's live lock is refused
+    with a `StudyError` that says so; the lock of a process that has died
+    is taken over. Re-entrant within one process.
+
+    >>> from pathlib import Path
+    >>> from packfatigue.study.result import lock_path, output_lock
+    >>> with output_lock(Path("locked-out").absolute()) as lock:
+    ...     lock.is_file()
+    True
+    >>> lock_path(Path("locked-out").absolute()).exists()
+    False
+    """
+    out = Path(out).expanduser().absolute()
+    lock = lock_path(out)
+    try:
+        lock.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise StudyError(f"cannot write {out}: {exc.strerror or exc}; choose an output "
+                         "directory you can write (--out DIR)") from None
+    me = (os.getpid(), socket.gethostname(), _start_time(os.getpid()))
+    held = False
+    for _ in range(5):
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except FileExistsError:
+            who = _holder(lock)
+            if who is not None and who[:2] == me[:2]:
+                break  # this process holds it already
+            if who is None:  # being written this instant, or garbage
+                try:
+                    young = time.time() - lock.stat().st_mtime < 10.0
+                except OSError:
+                    continue  # gone meanwhile: try again
+                if young:
+                    time.sleep(0.05)
+                    continue
+            elif _alive(*who):
+                raise StudyError(
+                    f"another packfatigue run (pid {who[0]} on {who[1]}) is writing to {out}; "
+                    f"wait for it to finish or choose another output directory (--out DIR); "
+                    f"if no run is going on, delete {lock}") from None
+            _break_stale(lock, who)
+            continue
+        except OSError as exc:
+            raise StudyError(f"cannot write {out}: cannot create {lock} ({exc.strerror or exc});"
+                             " choose an output directory you can write (--out DIR)") from None
+        with os.fdopen(fd, "w") as f:
+            f.write(f"{me[0]} {me[1]} {me[2] or ''}\n")
+        held = True
+        break
+    else:
+        raise StudyError(f"could not take the lock {lock} of {out}; if no run is going on, "
+                         "delete it")
+    try:
+        yield lock
+    finally:
+        if held and (_holder(lock) or (0, ""))[:2] == me[:2]:
+            try:
+                lock.unlink()
+            except OSError:
+                pass
+
+
+def _break_stale(lock: Path, who: tuple[int, str, str | None] | None) -> None:
+    """Remove the lock of a dead run: renamed first (atomic: one run breaks
+    it), and put back if it turns out to be a live run's new lock."""
+    aside = lock.with_name(f"{lock.name}.stale-{os.getpid()}")
+    try:
+        os.replace(lock, aside)
+    except OSError:
+        return  # someone else broke it
+    now = _holder(aside)
+    if now is not None and now != who and _alive(*now):
+        try:
+            os.link(aside, lock)  # a live run's lock: put back unless a new one is there
+        except OSError:
+            pass
+    try:
+        aside.unlink()
+    except OSError:
+        pass

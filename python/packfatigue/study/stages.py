@@ -52,8 +52,11 @@ class StudyModes:
 def solve_modes(study: StudyLike, prep: Prepared) -> StudyModes:
     m = study.config["modes"]
     fmax = float(m["f_max_hz"])
-    mv = solve(prep.vehicle.model, f_max_hz=fmax)
-    mb = solve(prep.battery, f_max_hz=fmax)
+    # modes read from Nastran results ([structure] *_modes) in place of a model's
+    mv = solve(prep.vehicle.model, f_max_hz=fmax) if prep.vehicle_modes is None else \
+        prep.vehicle_modes.select(skip_rigid=False, f_max_hz=fmax)
+    mb = solve(prep.battery, f_max_hz=fmax) if prep.battery_modes is None else \
+        prep.battery_modes.select(skip_rigid=False, f_max_hz=fmax)
     problems = []
     for what, md, key in (("vehicle", mv, "drop_vehicle"), ("battery", mb, "drop_battery")):
         known = set(int(n) for n in md.numbers)

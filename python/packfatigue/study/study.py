@@ -123,12 +123,17 @@ class Study:
         Raises
         ------
         FileNotFoundError
-            No such file.
+            No such file, or a directory (the message names its .toml files).
         StudyConfigError
             Every problem found, each with the key, the file and line, and
             what would be valid.
         """
         p = Path(path)
+        if p.is_dir():
+            found = sorted(q.name for q in p.glob("*.toml"))[:5]
+            raise FileNotFoundError(
+                f"{p} is a directory, not a study file; give the path of a .toml file "
+                + (f"in it ({', '.join(found)})" if found else f"(e.g. {p / 'study.toml'})"))
         if not p.is_file():
             raise FileNotFoundError(f"no study file at {p}; write one with `packfatigue init {p}`")
         return cls.from_text(p.read_text(encoding="utf-8"), source=p)

@@ -12,8 +12,11 @@ import numpy as np
 import polars as pl
 
 from ..fatigue import pseudo_damage
+from ..fatigue.rainflow import TINY, DamageOverflowError, check_damage
 from ..signals import stats
 from ..units import G
+from .errors import StudyConfigError
+from .keylines import KeyLines
 from .loads import Load
 from .prepare import Prepared
 from .progress import Progress
@@ -26,10 +29,63 @@ TABLE_NAMES = ("modes", "repetitions", "loads", "corners", "totals", "participat
                "shaker_comparison")
 
 
+def load_damage(study: StudyLike, ld: Load, repeats: int) -> np.ndarray:
+    """Per node, the pseudo-damage of a load repeated ``repeats`` times, in
+    the study's ``[damage]`` unit: counted in m/s^2 and scaled by
+    ``G**-beta`` for g, or counted in g when that product does not fit a
+    float64; a damage that fits in neither is a `StudyConfigError` naming
+    the load, the node and what to change."""
+    dmg = study.config["damage"]
+    beta = float(dmg["beta"])
+    scale = 1.0 / G if dmg["unit"] == "g" else 1.0  # S in g: d scales by G^-beta
+    a = ld.acceleration_m_per_s2
+    kw = {"beta": beta, "measure": dmg["measure"], "residue": dmg["residue"], "repeats": repeats}
+    d = None
+    if scale ** beta >= TINY:
+        try:
+            d = np.atleast_1d(pseudo_damage(a, **kw)) * scale ** beta
+        except DamageOverflowError:
+            d = None
+    ranges = np.ptp(np.atleast_2d(a), axis=1) * scale if a.size else np.zeros(1)
+    try:
+        if d is None or (scale != 1.0 and np.any((d == 0.0) & (ranges > 0))):
+            d = np.atleast_1d(pseudo_damage(np.ascontiguousarray(a * scale), **kw))
+        for c in np.flatnonzero(d == 0.0):  # zero for a constant node, else an underflow
+            check_damage(0.0, float(ranges[c]), beta, measure=dmg["measure"], repeats=repeats,
+                         channel=int(c), underflow=True)
+    except DamageOverflowError as exc:
+        raise StudyConfigError([overflow_message(study, ld, exc, repeats)]) from None
+    return d
+
+
+def overflow_message(study: StudyLike, ld: Load, exc: DamageOverflowError, repeats: int) -> str:
+    """The problem a pseudo-damage that does not fit a float64 is: the load,
+    the node, the numbers and what to change, at the ``[damage]`` beta."""
+    dmg = study.config["damage"]
+    beta, unit = float(dmg["beta"]), dmg["unit"]
+    node = study.nodes[exc.channel or 0]
+    line = KeyLines(study.text).line(("damage",), "beta")
+    at = f"{study.source}:{line}: " if study.source and line else (
+        f"{study.source}: " if study.source else "")
+    # the same cycles counted in the other unit: S in g is S in m/s^2 / G
+    other = "g" if unit == "m/s^2" else "m/s^2"
+    log_other = exc.log10_s_beta + beta * np.log10(G) * (-1.0 if other == "g" else 1.0)
+    fits = np.log10(TINY) < log_other < np.log10(np.finfo(np.float64).max) - np.log10(
+        max(repeats, 1) * max(ld.acceleration_m_per_s2.shape[-1], 1))
+    alt = f" or [damage] unit = \"{other}\"" if fits else ""
+    word, bound = ("overflows", "beyond the largest float (1.8e+308)") if exc.overflow else (
+        "underflows to 0", "below the smallest float (2.2e-308)")
+    return (f"{at}[damage] key 'beta': the pseudo-damage of load {ld.name!r} at node {node} "
+            f"{word}: its cycles of {dmg['measure']} up to {exc.max_s:.3g} {unit}"
+            + (f" repeated {repeats} times" if repeats != 1 else "")
+            + f" give S**beta up to 1e{exc.log10_s_beta:+.0f} with beta = {beta:g}, {bound}; "
+            f"give a smaller beta (S-N slopes are about 3 to 15){alt}")
+
+
 def build_tables(study: StudyLike, prep: Prepared, modes: StudyModes, loads: list[Load], bar: Progress
-            ) -> dict[str, pl.DataFrame]:
+                 ) -> dict[str, pl.DataFrame]:
+    """The study's tables from its loads."""
     cfg = study.config
-    dmg = cfg["damage"]
     nodes = list(study.nodes)
     # modes
     rows: list[tuple[object, ...]] = []  # reused for each table below
@@ -69,14 +125,10 @@ def build_tables(study: StudyLike, prep: Prepared, modes: StudyModes, loads: lis
         "duration_per_axis_s": pl.Float64, "repetitions": pl.Int64})
     # per load and node
     rows = []
-    scale = 1.0 / G if dmg["unit"] == "g" else 1.0  # S in g: d scales by G^-beta
     for ld in bar.iter(loads, "damage"):
         a = ld.acceleration_m_per_s2
-        block = np.atleast_1d(pseudo_damage(a, beta=dmg["beta"], measure=dmg["measure"],
-                                            residue=dmg["residue"])) * scale ** dmg["beta"]
-        total = np.atleast_1d(pseudo_damage(a, beta=dmg["beta"], measure=dmg["measure"],
-                                            residue=dmg["residue"], repeats=ld.repetitions)
-                              ) * scale ** dmg["beta"]
+        block = load_damage(study, ld, 1)
+        total = load_damage(study, ld, ld.repetitions)
         r = np.atleast_1d(stats.rms(a))
         k = np.atleast_1d(stats.kurtosis(a))
         c = np.atleast_1d(stats.crest_factor(a))

@@ -33,6 +33,7 @@ import numpy as np
 import polars as pl
 
 from ..fatigue import pseudo_damage
+from ..fatigue.rainflow import DamageOverflowError
 from .loads import Load
 from .spec import StudyLike
 from .stages import road_tyre
@@ -70,11 +71,18 @@ class Verdict:
 
 
 def _damage_at(loads: Sequence[Load], beta: float, measure: str, residue: str) -> np.ndarray:
-    """(n_loads, n_nodes) pseudo-damage of every load repeated to the target."""
-    return np.vstack([np.atleast_1d(pseudo_damage(ld.acceleration_m_per_s2, beta=beta,
-                                                  measure=measure, residue=residue,  # type: ignore[arg-type]
-                                                  repeats=ld.repetitions))
-                      for ld in loads])
+    """(n_loads, n_nodes) pseudo-damage of every load repeated to the target
+    (inf where it overflows: no flip is looked for there)."""
+    rows = []
+    for ld in loads:
+        a = ld.acceleration_m_per_s2
+        try:
+            d = pseudo_damage(a, beta=beta, measure=measure,  # type: ignore[arg-type]
+                              residue=residue, repeats=ld.repetitions)  # type: ignore[arg-type]
+            rows.append(np.atleast_1d(d))
+        except DamageOverflowError:
+            rows.append(np.full(np.atleast_2d(a).shape[0], np.inf))
+    return np.vstack(rows)
 
 
 def flip_betas(loads: Sequence[Load], shaker: str, beta: float, measure: str, residue: str,
@@ -204,6 +212,7 @@ def caveats(study: StudyLike, prep: Prepared, loads: Sequence[Any] = ()) -> list
                    "own stiffness is not modelled ([[shakers]] fixture = \"springs\" or "
                    "\"model\" gives it one)")
     out += held
+    out += [n for n in prep.notes if n not in out]  # cards the Nastran reader skipped
     for ld in loads:
         out += [n for n in getattr(ld, "notes", ()) if n not in out]
     if stand_in:

@@ -1,0 +1,77 @@
+"""Sweeps on Dask distributed: 16 variants of a reduced study (each its own
+simulation: 16 damping ratios) on a LocalCluster of 2 single-threaded
+workers against 1 (the clusters started and warmed before the clock), and a
+counting-only sweep of 100 beta values against one run of the study.
+
+    python benches/sweep_bench.py
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+import packfatigue as pf
+
+REDUCED = """\
+seed = 3
+[modes]
+f_max_hz = 100.0
+[simulation]
+fs_hz = 1000.0
+[[roads]]
+name = "washboard"
+type = "washboard"
+speed_kmh = 40.0
+length_m = 33.3
+proving_ground_km = 1.0
+[[roads]]
+name = "rough"
+type = "iso8608"
+road_class = "C"
+speed_kmh = 60.0
+length_m = 50.0
+proving_ground_km = 2.0
+[[shakers]]
+name = "iso"
+profile = "iso12405-1-like"
+duration_per_axis_h = 21.0
+simulated_s = 3.0
+"""
+
+
+def _on(n_workers: int, study: pf.Study, params: dict) -> float:
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cl, Client(cl) as client:
+        pf.sweep(study, {"damage.beta": [5.0]}, client=client)  # warm the workers (imports, modes)
+        t = time.perf_counter()
+        res = pf.sweep(study, params, client=client)
+        dt = time.perf_counter() - t
+        assert res.failed == 0
+    return dt
+
+
+def main() -> None:
+    study = pf.Study.from_text(REDUCED)
+    params = {"modes.damping_ratio": list(np.linspace(0.005, 0.05, 16))}
+    one, two = [], []
+    for _ in range(2):
+        one.append(_on(1, study, params))
+        two.append(_on(2, study, params))
+    print(f"16 variants: 1 worker {min(one):.2f}-{max(one):.2f} s, 2 workers {min(two):.2f}-{max(two):.2f} s, "
+          f"speed-up {min(one) / min(two):.2f}x (best of each)")
+    t = time.perf_counter()
+    study.run()
+    single = time.perf_counter() - t
+    t = time.perf_counter()
+    pf.sweep(study, {"damage.beta": list(np.linspace(3.0, 8.0, 100))}, client="inprocess")
+    counting = time.perf_counter() - t
+    print(f"100 betas (counting only): {counting:.2f} s; one run of the study {single:.2f} s; "
+          f"the sweep's simulation is shared, its recounts cost {counting - single:.2f} s")
+
+
+if __name__ == "__main__":
+    main()
