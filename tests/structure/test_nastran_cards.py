@@ -287,7 +287,7 @@ def test_pbar_with_blank_i2_is_a_plane_frame(tmp_path):
 # ------------------------------------------------------------- refusals
 @pytest.mark.parametrize("body, match", [
     ("", r"holds no bulk-data cards"),
-    ("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nRBE3,5,,1,123,1.,123,2\n", r"RBE3 5 .*not read.*modes_from_nastran"),
+    ("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nMPC,5,1,3,1.,2,3,-1.\n", r"MPC 5 .*not read.*modes_from_nastran"),
     ("GRID,1,,0.,0.,0.\nCQUAD4,9,1,1,1,1,1\n", r"CQUAD4 9 .*solid and shell.*modes_from_nastran"),
     (MAT + "PBEND,3,1\nGRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBAR,7,3,1,2,0.,0.,1.\n",
      r"property 3 is not in the file \(it is a PBEND card, which is not read\)"),
@@ -317,3 +317,65 @@ def test_the_writer_keeps_cbar_and_cbeam_apart(tmp_path):
     back = _read(pf.structure.write_bdf(m, tmp_path / "back.bdf"))
     assert not back._beams[7].torsion_mass and back._beams[8].torsion_mass
     np.testing.assert_allclose(back.matrices()[1].toarray(), m.matrices()[1].toarray(), rtol=1e-12)
+
+
+# ---------------------------------------------------------------- RBE3
+SQUARE = """
+GRID,1,,-1.,-1.,0.
+GRID,2,,1.,-1.,0.
+GRID,3,,1.,1.,0.
+GRID,4,,-1.,1.,0.
+GRID,9,,0.,0.,0.
+"""
+
+
+def test_rbe3_reference_is_the_weighted_mean_motion(tmp_path):
+    # four corners of a 2 x 2 square, equal weights, translations: the
+    # reference translates as their mean and turns about z as
+    # sum(x u_y - y u_x) / sum(x^2 + y^2) (closed form of the least squares)
+    springs = "PBUSH,5,K,1.,1.,1.,1.,1.,1.\n" + "".join(f"CBUSH,{30 + n},5,{n},,,,,0\n" for n in (1, 2, 3, 4))
+    m = _read(_deck(tmp_path, SQUARE + springs + "RBE3,20,,9,123456,1.,123,1,2\n,3,4\n"))
+    t = m.expansion().toarray()
+    _, _, dofs = m.matrices()
+    free = {(int(n), int(c)): k for k, (n, c) in enumerate(dofs.iter_rows())}
+    rng = np.random.default_rng(4)
+    u = rng.normal(size=len(free))
+    full = t @ u
+    xy = {1: (-1, -1), 2: (1, -1), 3: (1, 1), 4: (-1, 1)}
+    ux = {n: u[free[(n, 1)]] for n in xy}
+    uy = {n: u[free[(n, 2)]] for n in xy}
+    uz = {n: u[free[(n, 3)]] for n in xy}
+    ref = m.dof_index(9, 1)
+    np.testing.assert_allclose(full[ref:ref + 3], [np.mean(list(ux.values())), np.mean(list(uy.values())),
+                                                   np.mean(list(uz.values()))], rtol=1e-12)
+    rz = sum(x * uy[n] - y * ux[n] for n, (x, y) in xy.items()) / 8.0
+    np.testing.assert_allclose(full[ref + 5], rz, rtol=1e-12)
+    # and a plane fit for the tilts: rx = sum(y u_z) / sum(y^2), ry = -sum(x u_z) / sum(x^2)
+    np.testing.assert_allclose(full[ref + 3], sum(y * uz[n] for n, (x, y) in xy.items()) / 4.0, rtol=1e-12)
+    np.testing.assert_allclose(full[ref + 4], -sum(x * uz[n] for n, (x, y) in xy.items()) / 4.0, rtol=1e-12)
+
+
+def test_a_mass_on_an_rbe3_bounces_on_the_corner_springs(tmp_path):
+    # 40 kg at the reference, four corners on grounded springs k: heave
+    # omega^2 = 4 k / m (the RBE3 shares the load equally by symmetry)
+    k, mass = 2e5, 40.0
+    body = (SQUARE + f"PBUSH,5,K,{k},{k},{k},1.,1.,1.\n"
+            + "".join(f"CBUSH,{30 + n},5,{n},,,,,0\n" for n in (1, 2, 3, 4))
+            + f"CONM2,40,9,,{mass},,,,,\n,1.,0.,1.,0.,0.,1.\n" + "RBE3,20,,9,123456,1.,123,1,2\n,3,4\n")
+    m = _read(_deck(tmp_path, body))
+    f = 2 * np.pi * pf.modes(m, method="dense").frequencies_hz
+    want = math.sqrt(4 * k / mass)
+    assert np.min(np.abs(f - want)) < 1e-9 * want, (f, want)
+    # the writer keeps it
+    back = _read(pf.structure.write_bdf(m, tmp_path / "rbe3_back.bdf"))
+    np.testing.assert_allclose(back.expansion().toarray(), m.expansion().toarray(), rtol=1e-12, atol=1e-15)
+
+
+def test_rbe3_on_collinear_points_cannot_turn_about_their_line(tmp_path):
+    body = "GRID,1,,-1.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,9,,0.,0.,0.\n"
+    m = _read(_deck(tmp_path, body + "RBE3,20,,9,12356,1.,123,1,2\n", "ok.bdf"))
+    assert sorted(c for _, n, c, _ in m._mpcs) == [1, 2, 3, 5, 6]
+    with pytest.raises(ValueError, match="RBE3 20 .*do not determine the rotation about x"):
+        _read(_deck(tmp_path, body + "RBE3,20,,9,123456,1.,123,1,2\n", "bad.bdf"))
+    with pytest.raises(ValueError, match="independent components '4' are not read"):
+        _read(_deck(tmp_path, body + "RBE3,20,,9,123,1.,4,1,2\n", "rot.bdf"))

@@ -182,3 +182,14 @@ def test_the_sweep_command(tmp_path, monkeypatch, capsys):
     assert cli.main(["sweep", "bad.toml", "--in-process"]) == 2
     assert "bad.toml:3: parameter 'damage.betta'" in capsys.readouterr().err
     assert not (tmp_path / "packfatigue-sweep").exists()  # refused before any task
+
+
+def test_where_the_verdict_flips():
+    from packfatigue.sweep import flips
+
+    # ratio = 10^(x - 2): crosses 1 at x = 2, between the grid points 1.5 and 2.5
+    spec = SweepSpec(pf.Study.default(), "grid", [Parameter("x", (0.5, 1.5, 2.5, 3.5))])
+    res = run_spec(spec, client="inprocess", evaluate=lambda p: {1: 10.0 ** (p["x"] - 2.0), 2: 0.5})
+    f = flips(spec, res.table).sort("node")
+    assert f["flips_at"][0] == pytest.approx(2.0, rel=1e-12)
+    assert f["flips_at"][1] is None and f["ratio_at_high"][1] == pytest.approx(0.5)

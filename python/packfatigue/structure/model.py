@@ -220,6 +220,10 @@ class Model:
     _rigids: dict[int, _Rigid] = field(default_factory=dict, repr=False)
     _spcs: list[tuple[int, tuple[int, ...]]] = field(default_factory=list, repr=False)
     _mass_matrices: list[tuple[int, tuple[float, ...]]] = field(default_factory=list, repr=False)
+    # RBE3: id -> (reference, refc, groups of (weight, components, nodes)), and its terms
+    _rbe3: dict[int, tuple[int, str, tuple[tuple[float, str, tuple[int, ...]], ...]]] = field(
+        default_factory=dict, repr=False)
+    _mpcs: list[tuple[int, int, int, list[tuple[int, int, float]]]] = field(default_factory=list, repr=False)
     groups: dict[str, list[int]] = field(default_factory=dict, repr=False)
     _cache: object = field(default=None, repr=False)
 
@@ -393,6 +397,28 @@ class Model:
         self._touch()
         return eid
 
+    def add_rbe3(self, reference: int, refc: str, groups, *, id: int | None = None) -> int:
+        """Add an interpolation element (Nastran's RBE3): the ``refc``
+        components of ``reference`` follow the weighted least-squares
+        rigid-body motion of the independent points. ``groups``: (weight,
+        components, nodes) triples, components among 1, 2, 3 (translations).
+        Returns the element ID."""
+        from .interpolation import rbe3_terms
+
+        eid = self._next_element_id() if id is None else int(id)
+        if eid in self._beams or eid in self._springs or eid in self._rigids or eid in self._rbe3:
+            raise ValueError(f"duplicate element ID {eid}")
+        self._need_node(reference, f"RBE3 {eid}")
+        groups = tuple((float(w), str(c), tuple(int(n) for n in nodes)) for w, c, nodes in groups)
+        for _, _, nodes in groups:
+            for n in nodes:
+                self._need_node(n, f"RBE3 {eid}")
+        terms = rbe3_terms(eid, reference, str(refc), groups, self._nodes)
+        self._rbe3[eid] = (int(reference), str(refc), groups)
+        self._mpcs += [(eid, int(reference), comp, t) for comp, t in terms]
+        self._touch()
+        return eid
+
     def fix(self, node: int, dofs: str = "123456") -> None:
         """Fix (single-point constrain to zero) the ``dofs`` of ``node``."""
         self._need_node(node, "fix")
@@ -400,7 +426,7 @@ class Model:
         self._touch()
 
     def _next_element_id(self) -> int:
-        ids = [*self._beams, *self._springs, *self._rigids]
+        ids = [*self._beams, *self._springs, *self._rigids, *self._rbe3]
         return (max(ids) + 1) if ids else 1
 
     # queries ---------------------------------------------------------------
@@ -425,12 +451,14 @@ class Model:
 
     @property
     def elements(self) -> pl.DataFrame:
-        """Table of elements: id, type (beam, spring, rigid), node_a, node_b
-        (first dependent for rigid links, null to ground), n_nodes."""
+        """Table of elements: id, type (beam, spring, rigid, rbe3), node_a,
+        node_b (first dependent for rigid links, first independent for RBE3,
+        null to ground), n_nodes."""
         rows: list[tuple[int, str, int, int | None, int]]
         rows = [(b.id, "beam", b.a, b.b, 2) for b in self._beams.values()]
         rows += [(i, "spring", a, b, 2 if b is not None else 1) for i, (a, b, _) in self._springs.items()]
         rows += [(r.id, "rigid", r.independent, r.dependents[0], 1 + len(r.dependents)) for r in self._rigids.values()]
+        rows += [(e, "rbe3", ref, gs[0][2][0], 1 + sum(len(g[2]) for g in gs)) for e, (ref, _, gs) in self._rbe3.items()]
         return pl.DataFrame(
             rows, schema={"id": pl.Int64, "type": pl.String, "node_a": pl.Int64, "node_b": pl.Int64, "n_nodes": pl.Int64},
             orient="row",
@@ -476,71 +504,9 @@ class Model:
             return self._cache  # type: ignore[return-value]
         if not self._nodes:
             raise ValueError("the model has no nodes")
-        ids = self.node_ids
-        index = {int(i): k for k, i in enumerate(ids)}
-        i64 = np.int64
+        from .core_input import core_arrays
 
-        def ints(v, cols=None):
-            a = np.array(v, dtype=i64)
-            return np.ascontiguousarray(a if cols is None else a.reshape(-1, cols))
-
-        def floats(v, cols=None):
-            a = np.array(v, dtype=float)
-            return np.ascontiguousarray(a if cols is None else a.reshape(-1, cols))
-
-        beams = list(self._beams.values())
-        springs = list(self._springs.items())
-        rigids = list(self._rigids.values())
-        ptr = np.zeros(len(rigids) + 1, dtype=i64)
-        ptr[1:] = np.cumsum([len(r.dependents) for r in rigids])
-        # one dict of named arrays per kind of element; nodes by index
-        model = dict(
-            nodes={"id": ids.astype(i64), "xyz": floats(self.coordinates(), 3)},
-            beams={
-                "id": ints([b.id for b in beams]),
-                "a": ints([index[b.a] for b in beams]),
-                "b": ints([index[b.b] for b in beams]),
-                "orientation": floats([b.orientation for b in beams], 3),
-                "area": floats([b.section.area for b in beams]),
-                "iy": floats([b.section.iy for b in beams]),
-                "iz": floats([b.section.iz for b in beams]),
-                "j": floats([b.section.j for b in beams]),
-                "shear_area_y": floats([b.section.shear_area_y or 0.0 for b in beams]),
-                "shear_area_z": floats([b.section.shear_area_z or 0.0 for b in beams]),
-                "e": floats([b.material.e for b in beams]),
-                "g": floats([b.material.shear_modulus for b in beams]),
-                "density": floats([b.material.density for b in beams]),
-                "nsm": floats([b.section.nsm for b in beams]),
-                "torsion_mass": ints([1 if b.torsion_mass else 0 for b in beams]),
-            },
-            mass_matrices={
-                "node": ints([index[n] for n, _ in self._mass_matrices]),
-                "m": floats([mm for _, mm in self._mass_matrices], 36),
-            },
-            masses={
-                "node": ints([index[n] for n, _, _, _ in self._masses]),
-                "mass": floats([m for _, m, _, _ in self._masses]),
-                "inertia": floats([j for _, _, j, _ in self._masses], 9),
-                "offset": floats([o for _, _, _, o in self._masses], 3),
-            },
-            springs={
-                "id": ints([i for i, _ in springs]),
-                "a": ints([index[a] for _, (a, _, _) in springs]),
-                "b": ints([-1 if b is None else index[b] for _, (_, b, _) in springs]),
-                "k": floats([k for _, (_, _, k) in springs], 6),
-            },
-            rigids={
-                "id": ints([r.id for r in rigids]),
-                "independent": ints([index[r.independent] for r in rigids]),
-                "ptr": ptr,
-                "dependents": ints([index[d] for r in rigids for d in r.dependents]),
-                "dofs": ints([r.dofs for r in rigids], 6),
-            },
-            spcs={
-                "node": ints([index[n] for n, _ in self._spcs]),
-                "dofs": ints([d for _, d in self._spcs], 6),
-            },
-        )
+        model = core_arrays(self)
         self._cache = _core.assemble(model, bool(self.lumped_mass))
         return self._cache
 

@@ -48,14 +48,11 @@ UNIT_SYSTEMS: dict[str, tuple[float, float, float]] = {
     "mm-kg-ms": (1e-3, 1.0, 1e-3),
 }
 
-_READ = {"GRID", "CBAR", "CBEAM", "CONM2", "CONM1", "CMASS1", "CMASS2", "RBE2", "RBAR", "CBUSH",
+_READ = {"GRID", "CBAR", "CBEAM", "CONM2", "CONM1", "CMASS1", "CMASS2", "RBE2", "RBE3", "RBAR", "CBUSH",
          "SPC1", "SPC", "SPCADD", *COORD_CARDS, *PROPERTY_CARDS}
 
 #: Cards that change the model and are not read: refused, never skipped.
 _REFUSED = {
-    "RBE3": "RBE3 (an interpolation element) is not read; a deck with it would be another model. "
-            "Replace it by an RBE2 if that is what it stands for, or compute the modes in Nastran "
-            "and read them with packfatigue.modes_from_nastran",
     "MPC": "MPC (multipoint constraints) is not read; compute the modes in Nastran and read them "
            "with packfatigue.modes_from_nastran",
     "CELAS1": "CELAS1 (scalar spring) is not read; use a CBUSH",
@@ -416,6 +413,34 @@ def read_bdf(
         if dofs != "123456":
             guarded(c, geo.check_basic, dep, f"RBAR components {dofs}")
         guarded(c, model.add_rigid, ind, [dep], dofs=dofs, id=eid)
+    for c in by.get("RBE3", []):
+        eid, ref = c.int(1, "EID"), c.int(3, "REFGRID")
+        refc = _dofs(c, 4, "REFC")
+        groups: list[tuple[float, str, list[int]]] = []
+        k = 5
+        while k < len(c.fields):
+            tok = c.raw(k).upper()
+            if not tok:
+                k += 1
+                continue
+            if tok in ("UM", "ALPHA", "TREF"):
+                if tok == "UM":
+                    raise c.fail("UM (other dependent DOFs) is not read; leave it out")
+                break
+            if INT.match(tok) or nastran_real(tok) is None:
+                raise c.fail(f"field {k}: expected a weight WT (a real), got {tok!r}")
+            wt = c.real(k, "WT")
+            comp = _dofs(c, k + 1, "C")
+            k += 2
+            nodes = []
+            while k < len(c.fields) and (not c.raw(k) or INT.match(c.raw(k))):
+                if c.raw(k):
+                    nodes.append(c.int(k, "G"))
+                k += 1
+            groups.append((wt, comp, nodes))
+        for g in (ref, *(n for _, _, ns in groups for n in ns)):
+            guarded(c, geo.check_basic, g, "RBE3 components")
+        guarded(c, model.add_rbe3, ref, refc, groups, id=eid)
     for ind, deps, dofs in extra.links:
         model.add_rigid(ind, deps, dofs=dofs, id=model._next_element_id())
 

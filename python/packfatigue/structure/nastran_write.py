@@ -66,7 +66,7 @@ def write_bdf(model: Model, path) -> Path:
         distinct material and section (PBEAM and CBEAM for the beams whose
         mass holds their torsional inertia, the default; PBAR and CBAR for
         the others, as Nastran's elements), CONM1, CONM2, CBUSH/PBUSH (PBUSH ID =
-        element ID), RBE2 and SPC1 (set 1), ``PARAM,COUPMASS`` for a
+        element ID), RBE2, RBE3 and SPC1 (set 1), ``PARAM,COUPMASS`` for a
         consistent-mass model, and ``ENDDATA``. Node groups
         (``Model.groups``) are not written.
 
@@ -123,6 +123,11 @@ def write_bdf(model: Model, path) -> Path:
     for r in model._rigids.values():
         cm = "".join(str(q + 1) for q, on in enumerate(r.dofs) if on)
         lines += _large("RBE2", [_i16(r.id), _i16(r.independent), cm, *map(_i16, r.dependents)])
+    for eid, (ref, refc, groups) in model._rbe3.items():
+        fields = [_i16(eid), "", _i16(ref), refc]
+        for w, comps, nodes in groups:
+            fields += [_f16(w), comps, *map(_i16, nodes)]
+        lines += _large("RBE3", fields)
     for node, dofs in model._spcs:
         cm = "".join(str(q + 1) for q, on in enumerate(dofs) if on)
         lines += _large("SPC1", ["1", cm, _i16(node)])

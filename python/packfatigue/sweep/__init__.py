@@ -15,12 +15,12 @@ from pathlib import Path
 from typing import Any
 
 from ..study import Study
-from .result import SweepResult, indices, seed_interval
+from .result import SweepResult, flips, indices, seed_interval
 from .spec import METHODS, Parameter, SweepConfigError, SweepSpec
 from .variants import group_key, variants
 
 __all__ = ["sweep", "run_spec", "SweepSpec", "SweepResult", "SweepConfigError", "Parameter",
-           "METHODS", "seed_interval"]
+           "METHODS", "seed_interval", "flips"]
 
 
 def _parameters(parameters: Mapping[str, Any] | list[Parameter]) -> list[Parameter]:

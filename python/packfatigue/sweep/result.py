@@ -30,7 +30,7 @@ import polars as pl
 
 from .spec import SweepSpec
 
-__all__ = ["SweepResult", "indices", "seed_interval"]
+__all__ = ["SweepResult", "indices", "seed_interval", "flips"]
 
 
 def indices(spec: SweepSpec, table: pl.DataFrame) -> pl.DataFrame | None:
@@ -62,6 +62,32 @@ def indices(spec: SweepSpec, table: pl.DataFrame) -> pl.DataFrame | None:
                              "S1_conf": float(r["S1_conf"][k]), "ST": float(r["ST"][k]),
                              "ST_conf": float(r["ST_conf"][k])})
     return pl.DataFrame(rows)
+
+
+def flips(spec: SweepSpec, table: pl.DataFrame) -> pl.DataFrame:
+    """Per node and parameter, where the verdict flips: the parameter values
+    between which the geometric mean of the ratio over the other parameters
+    crosses 1, interpolated in log10(ratio) (null when it does not cross in
+    the swept range)."""
+    rows = []
+    ok = table.filter(pl.col("error") == "")
+    for p in spec.parameters:
+        if not ok.height or not ok[p.key].dtype.is_numeric():
+            continue
+        g = (ok.group_by("node", p.key).agg(pl.col("ratio_vehicle_to_shaker").log10().mean().alias("y"))
+             .sort("node", p.key))
+        for node in sorted(set(g["node"].to_list())):
+            s = g.filter(pl.col("node") == node)
+            x, y = s[p.key].to_numpy().astype(float), s["y"].to_numpy()
+            at = None
+            for k in range(len(x) - 1):
+                if y[k] == 0.0 or (y[k] < 0) != (y[k + 1] < 0):
+                    at = float(x[k] if y[k] == y[k + 1] else x[k] + (x[k + 1] - x[k]) * y[k] / (y[k] - y[k + 1]))
+                    break
+            rows.append({"node": node, "parameter": p.key, "flips_at": at,
+                         "ratio_at_low": float(10 ** y[0]), "ratio_at_high": float(10 ** y[-1])})
+    return pl.DataFrame(rows, schema={"node": pl.Int64, "parameter": pl.String, "flips_at": pl.Float64,
+                                      "ratio_at_low": pl.Float64, "ratio_at_high": pl.Float64})
 
 
 def seed_interval(table: pl.DataFrame, level: float = 0.95) -> pl.DataFrame:
@@ -106,6 +132,7 @@ class SweepResult:
             self.table.write_csv(tmp / "table.csv")
             if self.sensitivity is not None:
                 self.sensitivity.write_csv(tmp / "sensitivity.csv")
+            flips(self.spec, self.table).write_csv(tmp / "flips.csv")
             if self.spec.method == "seeds":
                 seed_interval(self.table).write_csv(tmp / "seed_interval.csv")
             (tmp / "plots").mkdir()
@@ -187,6 +214,11 @@ def _html(res: SweepResult, figs: list[tuple[str, str]]) -> str:
                      f"<figcaption>{html.escape(caption)}</figcaption></figure>")
     if res.sensitivity is not None:
         parts.append("<h2>Sensitivity</h2>" + table(res.sensitivity))
+    fl = flips(res.spec, res.table)
+    if fl.height:
+        parts.append("<h2>Where the verdict flips</h2><p>per node and parameter, the value where "
+                     "the ratio vehicle / shaker (geometric mean over the other parameters) "
+                     "crosses 1</p>" + table(fl))
     if res.spec.method == "seeds":
         parts.append("<h2>Seed scatter</h2>" + table(seed_interval(res.table)))
     parts.append("<h2>Variants</h2>" + table(res.table) + "</body></html>")

@@ -203,30 +203,33 @@ def execute(groups: list[list[Variant]], base: dict[str, Any], source: str | Non
             ) -> tuple[list[dict[str, Any]], int]:
     """Run the groups; returns the rows of every variant and how many failed."""
     rows: list[dict[str, Any]] = []
-    bar = Progress(progress)
     todo = [[(v.index, v.params, v.key) for v in g] for g in groups]
+    total = sum(len(g) for g in todo)
+    bar = _bar(progress, total)
 
     def take(got: list[dict[str, Any]], group: list[Item]) -> None:
         rows.extend(got)
+        if bar is not None:
+            bar.update(len(group))
+            bar.set_postfix(failed=sum(1 for r in rows if r["error"]))
         if out is not None:  # the finished ones; a failed variant runs again next time
             for index, _, key in group:
                 mine = [r for r in got if r["variant"] == index]
                 if mine and not any(r["error"] for r in mine):
                     _store(out, key, mine)
 
-    total = sum(len(g) for g in todo)
     if client == "inprocess":
-        for group in bar.iter(todo, "sweep"):
+        for group in todo:
             take(evaluate_group(base, source, group, evaluate), group)
-        return rows, sum(1 for r in rows if r["error"]) if total else 0
+        if bar is not None:
+            bar.close()
+        return rows, sum(1 for r in rows if r["error"])
     as_completed = need("distributed").as_completed
     cl, cluster = _client(client, len(todo))
     try:
         futures = {cl.submit(evaluate_group, base, source, g, evaluate, pure=False, retries=1): g
                    for g in todo}
-        it = as_completed(list(futures))
-        for _ in bar.iter(list(range(len(futures))), "sweep"):
-            f = next(it)
+        for f in as_completed(list(futures)):
             group = futures[f]
             try:
                 got = f.result()
@@ -236,7 +239,20 @@ def execute(groups: list[list[Variant]], base: dict[str, Any], source: str | Non
                        for r in _failed(index, key, params, RuntimeError(f"the task failed: {tb}"), 0.0)]
             take(got, group)
     finally:
+        if bar is not None:
+            bar.close()
         if cluster is not None:
             cl.close()
             cluster.close()
     return rows, sum(1 for r in rows if r["error"])
+
+
+def _bar(progress: bool, total: int) -> Any:
+    """A tqdm bar over the variants (failures in its postfix), or None."""
+    if not progress or not total:
+        return None
+    import sys
+
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc="sweep", unit="variant", file=sys.stderr, dynamic_ncols=True)

@@ -6,7 +6,7 @@
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
-use packfatigue_core::fe::{self, Assembled, Beam, Mass, ModelInput, Rigid, Spring};
+use packfatigue_core::fe::{self, Assembled, Beam, Mass, ModelInput, Mpc, Rigid, Spring};
 use pyo3::prelude::*;
 
 use crate::convert::rows;
@@ -61,6 +61,18 @@ struct Masses<'py> {
 struct MassMatrices<'py> {
     node: PyReadonlyArray1<'py, i64>,
     m: PyReadonlyArray2<'py, f64>,
+}
+
+/// Multipoint constraints (RBE3): each dependent full DOF (`6 * node index +
+/// component - 1`) as `sum coef * dof` over its terms `ptr[i]..ptr[i + 1]`.
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct Mpcs<'py> {
+    id: PyReadonlyArray1<'py, i64>,
+    dependent: PyReadonlyArray1<'py, i64>,
+    ptr: PyReadonlyArray1<'py, i64>,
+    dof: PyReadonlyArray1<'py, i64>,
+    coef: PyReadonlyArray1<'py, f64>,
 }
 
 /// Springs between nodes `a` and `b` (`-1`: to ground), six stiffnesses
@@ -200,12 +212,13 @@ struct Model<'py> {
     mass_matrices: MassMatrices<'py>,
     springs: Springs<'py>,
     rigids: Rigids<'py>,
+    mpcs: Mpcs<'py>,
     spcs: Spcs<'py>,
 }
 
 /// Assemble a model given as a dict of the dicts of named arrays of each
 /// kind of element (`nodes`, `beams`, `masses`, `mass_matrices`, `springs`,
-/// `rigids`, `spcs`); `lumped` for lumped beam masses.
+/// `rigids`, `mpcs`, `spcs`); `lumped` for lumped beam masses.
 #[pyfunction]
 #[pyo3(signature = (model, lumped))]
 fn assemble(py: Python<'_>, model: Model<'_>, lumped: bool) -> Result<PyFeModel> {
@@ -216,6 +229,7 @@ fn assemble(py: Python<'_>, model: Model<'_>, lumped: bool) -> Result<PyFeModel>
         mass_matrices,
         springs,
         rigids,
+        mpcs,
         spcs,
     } = model;
     let mut inp = ModelInput {
@@ -326,6 +340,29 @@ fn assemble(py: Python<'_>, model: Model<'_>, lumped: bool) -> Result<PyFeModel>
             independent: idx(ri[i], "rigid link")?,
             dependents: deps,
             dofs: flags(&rdof[6 * i..6 * i + 6]),
+        });
+    }
+
+    let mid = mpcs.id.as_slice()?;
+    let nm = mid.len();
+    let mdep = col(&mpcs.dependent, nm, "mpcs dependent")?;
+    let mptr = col(&mpcs.ptr, nm + 1, "mpcs ptr")?;
+    let (mdof, mcoef) = (mpcs.dof.as_slice()?, mpcs.coef.as_slice()?);
+    if mdof.len() != mcoef.len() {
+        return Err(Error::Value("mpcs dof and coef differ in length".into()));
+    }
+    for i in 0..nm {
+        let (s0, e0) = (mptr[i] as usize, mptr[i + 1] as usize);
+        if s0 > e0 || e0 > mdof.len() {
+            return Err(Error::Value("mpcs ptr is not a valid offset array".into()));
+        }
+        let terms = (s0..e0)
+            .map(|k| Ok((idx(mdof[k], "multipoint constraint")?, mcoef[k])))
+            .collect::<Result<Vec<_>>>()?;
+        inp.mpcs.push(Mpc {
+            id: mid[i],
+            dependent: idx(mdep[i], "multipoint constraint")?,
+            terms,
         });
     }
 

@@ -91,6 +91,16 @@ pub struct Rigid {
     pub dofs: [bool; 6],
 }
 
+/// A multipoint constraint: one dependent full DOF (`6 * node + component`)
+/// as a linear combination of other full DOFs (an RBE3 gives one per
+/// reference component).
+#[derive(Clone, Debug)]
+pub struct Mpc {
+    pub id: i64,
+    pub dependent: usize,
+    pub terms: Vec<(usize, f64)>,
+}
+
 /// Everything that defines a model, in SI units, with indices into `node_ids`.
 #[derive(Clone, Debug, Default)]
 pub struct ModelInput {
@@ -100,6 +110,8 @@ pub struct ModelInput {
     pub masses: Vec<Mass>,
     pub springs: Vec<Spring>,
     pub rigids: Vec<Rigid>,
+    /// Multipoint constraints (RBE3), eliminated with the rigid links.
+    pub mpcs: Vec<Mpc>,
     /// (node, fixed components).
     pub spcs: Vec<(usize, [bool; 6])>,
     /// (node, symmetric 6 x 6 mass matrix, row-major, global axes): CONM1 and
@@ -270,6 +282,38 @@ mod tests {
             .map(|i| (0..12).map(|j| u[i] * m[i * 12 + j] * u[j]).sum::<f64>())
             .sum();
         assert!((mass - 7800.0 * 1e-3 * 0.7).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_multipoint_constraint_is_eliminated_like_a_rigid_link() {
+        // node 30's x is the mean of nodes 10 and 20's x; a beam holds 10-20
+        let inp = ModelInput {
+            node_ids: vec![10, 20, 30],
+            xyz: vec![[0.0; 3], [1.0, 0.0, 0.0], [0.5, 0.0, 0.0]],
+            beams: vec![bar(210e9)],
+            mpcs: vec![Mpc {
+                id: 7,
+                dependent: 12,
+                terms: vec![(0, 0.5), (6, 0.5)],
+            }],
+            spcs: vec![(2, [false, true, true, true, true, true])],
+            ..Default::default()
+        };
+        let a = assemble(&inp).unwrap();
+        assert!(!a.free_to_full.contains(&12));
+        let e = &a.expansion[12];
+        let pos = |full: usize| a.free_to_full.iter().position(|&f| f == full).unwrap();
+        assert_eq!(e.len(), 2);
+        assert!(e.contains(&(pos(0), 0.5)) && e.contains(&(pos(6), 0.5)));
+        // a DOF made dependent twice is refused
+        let mut twice = inp.clone();
+        twice.mpcs.push(Mpc {
+            id: 8,
+            dependent: 12,
+            terms: vec![(0, 1.0)],
+        });
+        let err = assemble(&twice).unwrap_err().to_string();
+        assert!(err.contains("7 and 8"), "{err}");
     }
 
     #[test]

@@ -1,5 +1,6 @@
-//! Rigid links (RBE2): dependent DOFs resolved onto independent ones
-//! (chains followed), and the rigid-body motions the constraints leave.
+//! Rigid links (RBE2) and multipoint constraints (RBE3): dependent DOFs
+//! resolved onto independent ones (chains followed), and the rigid-body
+//! motions the constraints leave.
 
 use super::element::{norm, sub};
 use super::error::FeError;
@@ -73,6 +74,30 @@ pub(super) fn resolve_rigids(inp: &ModelInput) -> Result<Vec<Option<(i64, Vec<(u
                 direct[6 * d + c] = Some((rg.id, terms));
             }
         }
+    }
+    for mpc in &inp.mpcs {
+        let d = mpc.dependent;
+        if d >= 6 * n || mpc.terms.iter().any(|t| t.0 >= 6 * n) {
+            return Err(FeError::BadIndex {
+                what: format!("multipoint constraint {} DOF", mpc.id),
+                index: d,
+            });
+        }
+        if let Some((first, _)) = &direct[d] {
+            return Err(FeError::RigidTwice {
+                node: inp.node_ids[d / 6],
+                first: *first,
+                second: mpc.id,
+            });
+        }
+        if mpc.terms.iter().any(|t| t.0 == d) {
+            return Err(FeError::RigidSelf {
+                element: mpc.id,
+                node: inp.node_ids[d / 6],
+            });
+        }
+        let terms = mpc.terms.iter().copied().filter(|t| t.1 != 0.0).collect();
+        direct[d] = Some((mpc.id, terms));
     }
     // resolve chains with a depth-first walk (0 = new, 1 = on the stack, 2 = done)
     let mut state = vec![0u8; 6 * n];
