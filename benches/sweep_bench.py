@@ -63,14 +63,15 @@ def main() -> None:
         two.append(_on(2, study, params))
     print(f"16 variants: 1 worker {min(one):.2f}-{max(one):.2f} s, 2 workers {min(two):.2f}-{max(two):.2f} s, "
           f"speed-up {min(one) / min(two):.2f}x (best of each)")
+    default = pf.Study.default()
     t = time.perf_counter()
-    study.run()
+    default.run()
     single = time.perf_counter() - t
     t = time.perf_counter()
-    pf.sweep(study, {"damage.beta": list(np.linspace(3.0, 8.0, 100))}, client="inprocess")
+    pf.sweep(default, {"damage.beta": list(np.linspace(3.0, 8.0, 100))}, client="inprocess")
     counting = time.perf_counter() - t
-    print(f"100 betas (counting only): {counting:.2f} s; one run of the study {single:.2f} s; "
-          f"the sweep's simulation is shared, its recounts cost {counting - single:.2f} s")
+    print(f"default study, 100 betas (counting only): {counting:.2f} s; one run of the study "
+          f"{single:.2f} s; the sweep simulates once, its 100 recounts cost {counting - single:.2f} s")
 
 
 if __name__ == "__main__":

@@ -108,6 +108,11 @@ def test_a_failed_sweep_finishes_the_rest_when_run_again(tmp_path):
     again = run_spec(spec, client="inprocess", out=tmp_path, evaluate=f)
     assert seen == [3] and again.skipped == 3 and again.failed == 0  # only the failed one ran
     assert sorted(again.table["x"].to_list()) == [1, 2, 3, 4]
+    # a sample that holds one point twice (Morris can): both rows come back, each its own variant
+    twice = SweepSpec(pf.Study.default(), "variants", [Parameter("x", (1, 2, 1))])
+    run_spec(twice, client="inprocess", out=tmp_path / "twice", evaluate=f)
+    back = run_spec(twice, client="inprocess", out=tmp_path / "twice", evaluate=f)
+    assert back.skipped == 3 and sorted(back.table["variant"].to_list()) == [0, 1, 2]
     np.testing.assert_allclose(again.table.sort("x")["ratio_vehicle_to_shaker"], [10, 100, 1000, 1e4])
 
 
@@ -193,3 +198,15 @@ def test_where_the_verdict_flips():
     f = flips(spec, res.table).sort("node")
     assert f["flips_at"][0] == pytest.approx(2.0, rel=1e-12)
     assert f["flips_at"][1] is None and f["ratio_at_high"][1] == pytest.approx(0.5)
+
+
+def test_a_road_key_left_at_its_default_can_be_swept(reduced):
+    # the washboard's amplitude_m is not in the study file: its default (25 mm) is swept
+    res = sweep(reduced, {"roads.washboard.amplitude_m": [0.01, 0.025]}, client="inprocess")
+    lo = res.table.filter(pl.col("roads.washboard.amplitude_m") == 0.01).sort("node")
+    hi = res.table.filter(pl.col("roads.washboard.amplitude_m") == 0.025).sort("node")
+    own = reduced.run().tables["totals"].filter(pl.col("shaker") == "iso").sort("node")
+    np.testing.assert_allclose(hi["ratio_vehicle_to_shaker"], own["ratio_vehicle_to_shaker"], rtol=1e-12)
+    assert (lo["vehicle_pseudo_damage"] < hi["vehicle_pseudo_damage"]).all()
+    with pytest.raises(SweepConfigError, match=r"has no key 'depth' \(it takes "):
+        sweep(reduced, {"roads.washboard.depth": [0.01]}, client="inprocess")

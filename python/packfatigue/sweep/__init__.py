@@ -113,8 +113,8 @@ def run_spec(spec: SweepSpec, *, client: Any = None, out: str | Path | None = No
     rows, failed = execute(list(groups.values()), base, source, client=client, out=out_p,
                            progress=progress, evaluate=evaluate)
     for v in vs:
-        if v.key in done:
-            rows += done[v.key]
+        if v.key in done:  # as stored; a repeated point of the sample has the same key
+            rows += [dict(r, variant=v.index) for r in done[v.key]]
     failed = sum(1 for r in rows if r.get("error"))
     table = pl.DataFrame(rows, infer_schema_length=None).sort(["variant", "node"], nulls_last=True)
     res = SweepResult(spec, table, failed=failed, skipped=len(vs) - len(todo))

@@ -190,7 +190,9 @@ def _plots(res: SweepResult, pdir: Path) -> list[tuple[str, str]]:
         ax.set_yticks(np.arange(len(vals)))
         ax.set_yticklabels(labels, fontsize=6)
         ax.set_xlabel(f"{col} of log10(vehicle / shaker)", fontsize=8)
-        fig.subplots_adjust(left=0.42, right=0.97)
+        fig.subplots_adjust(left=0.42, right=0.97, top=1 - 0.4 / fig.get_figheight(),
+                            bottom=0.6 / fig.get_figheight())
+        ax.set_ylim(-0.6, len(vals) - 0.4)
         fig.savefig(pdir / "tornado.png")
         out.append(("tornado.png", f"which parameters decide the verdict: {col} per node"))
     return out

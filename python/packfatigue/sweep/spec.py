@@ -84,8 +84,11 @@ def get_key(config: dict[str, Any], key: str) -> Any:
             raise KeyError(f"{key!r}: no {parts[0][:-1]} named {parts[1]!r} (there are {', '.join(names)})")
         item = items[names.index(parts[1])]
         if parts[2] not in item:
-            raise KeyError(f"{key!r}: the {parts[0][:-1]} {parts[1]!r} has no key {parts[2]!r} "
-                           f"(it has {', '.join(sorted(item))})")
+            known = _item_keys(parts[0], item)
+            if parts[2] not in known:
+                raise KeyError(f"{key!r}: the {parts[0][:-1]} {parts[1]!r} has no key {parts[2]!r} "
+                               f"(it takes {', '.join(sorted(known))})")
+            return known[parts[2]]  # not given: its default
         return item[parts[2]]
     if len(parts) == 1:
         if parts[0] not in config or isinstance(config[parts[0]], (dict, list)):
@@ -98,6 +101,22 @@ def get_key(config: dict[str, Any], key: str) -> Any:
         raise KeyError(f"{key!r}: [{parts[0]}] has no key {parts[1]!r} (it has "
                        f"{', '.join(sorted(config[parts[0]]))})")
     return config[parts[0]][parts[1]]
+
+
+def _item_keys(kind: str, item: dict[str, Any]) -> dict[str, Any]:
+    """The keys a road (of its type) or a shaker test takes, with their
+    defaults (None where there is none)."""
+    import inspect
+
+    from ..study import config as schema
+
+    if kind == "roads":
+        out = {k: None for k in schema.ROAD_COMMON}
+        if item.get("type") in schema.ROAD_TYPES:
+            out.update({k: (None if v is inspect.Parameter.empty else v)
+                        for k, v in schema.road_type_keys(item["type"]).items()})
+        return out
+    return {k: f.default for k, f in schema.SHAKER.items()}
 
 
 def set_key(config: dict[str, Any], key: str, value: Any) -> None:
