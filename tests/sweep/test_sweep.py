@@ -151,6 +151,7 @@ def test_seed_replicates_give_an_interval(reduced, tmp_path):
     ci = pl.read_csv(out / "seed_interval.csv")
     assert (ci["low"] <= ci["geometric_mean"]).all() and (ci["geometric_mean"] <= ci["high"]).all()
     assert (out / "report.html").read_text().count("Seed scatter") == 1
+    assert (out / "plots" / "seeds.png").stat().st_size > 1000
 
 
 @pytest.mark.parametrize("text, match", [
@@ -210,3 +211,20 @@ def test_a_road_key_left_at_its_default_can_be_swept(reduced):
     assert (lo["vehicle_pseudo_damage"] < hi["vehicle_pseudo_damage"]).all()
     with pytest.raises(SweepConfigError, match=r"has no key 'depth' \(it takes "):
         sweep(reduced, {"roads.washboard.depth": [0.01]}, client="inprocess")
+
+
+def test_distributions_for_the_sampling_methods():
+    # LHS of a normal N(2, 0.5): the sample's mean and standard deviation
+    spec = SweepSpec(pf.Study.default(), "lhs", [Parameter("x", range=(2.0, 0.5), dist="normal")],
+                     samples=400, seed=3)
+    x = run_spec(spec, client="inprocess", evaluate=lambda p: {1: 10 ** p["x"]}).table["x"].to_numpy()
+    assert abs(x.mean() - 2.0) < 0.02 and abs(x.std() - 0.5) < 0.02
+    # a lognormal's logarithm is that normal
+    spec = SweepSpec(pf.Study.default(), "lhs", [Parameter("x", range=(0.0, 0.25), dist="lognormal")],
+                     samples=400, seed=3)
+    x = run_spec(spec, client="inprocess", evaluate=lambda p: {1: p["x"]}).table["x"].to_numpy()
+    assert abs(np.log(x).mean()) < 0.02 and abs(np.log(x).std() - 0.25) < 0.02 and x.min() > 0
+    with pytest.raises(SweepConfigError, match="needs a method that samples a distribution"):
+        sweep(pf.Study.default(), [Parameter("damage.beta", range=(5.0, 0.5), dist="normal")], method="morris")
+    with pytest.raises(SweepConfigError, match="dist 'poisson' is not known"):
+        sweep(pf.Study.default(), [Parameter("damage.beta", range=(3.0, 6.0), dist="poisson")], method="lhs")

@@ -175,6 +175,26 @@ def _plots(res: SweepResult, pdir: Path) -> list[tuple[str, str]]:
         fig.savefig(pdir / "ratio.png")
         out.append(("ratio.png", "the ratio vehicle / shaker against each parameter (1: the "
                     "verdict flips)"))
+    if res.spec.method == "seeds" and t.height:
+        ci = seed_interval(res.table)
+        fig = Figure(figsize=(6.0, 3.0), dpi=90)
+        ax = fig.add_subplot()
+        x = np.arange(ci.height)
+        gm = ci["geometric_mean"].to_numpy()
+        ax.errorbar(x, gm, yerr=[gm - ci["low"].to_numpy(), ci["high"].to_numpy() - gm], fmt="o",
+                    capsize=4, label="geometric mean, 95 % interval")
+        ax.plot(x, ci["min"].to_numpy(), "v", ms=4, color="0.5", label="min, max of the replicates")
+        ax.plot(x, ci["max"].to_numpy(), "^", ms=4, color="0.5")
+        ax.set_yscale("log")
+        ax.axhline(1.0, color="k", lw=0.8, ls="--")
+        ax.set_xticks(x)
+        ax.set_xticklabels([str(n) for n in ci["node"].to_list()], fontsize=7)
+        ax.set_ylabel("vehicle / shaker", fontsize=8)
+        ax.legend(fontsize=6)
+        fig.subplots_adjust(left=0.14, right=0.97, bottom=0.14, top=0.95)
+        fig.savefig(pdir / "seeds.png")
+        out.append(("seeds.png", "the scatter the random roads and drives alone give: the ratio "
+                    "over the seed replicates"))
     if res.sensitivity is not None:
         s = res.sensitivity
         col, err = ("mu_star", "mu_star_conf") if "mu_star" in s.columns else ("ST", "ST_conf")

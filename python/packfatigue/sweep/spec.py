@@ -26,7 +26,7 @@ else:  # pragma: no cover - Python 3.10
 from ..study import Study, StudyConfigError
 from ..study.keylines import KeyLines
 
-__all__ = ["METHODS", "Parameter", "SweepSpec", "SweepConfigError", "set_key", "get_key"]
+__all__ = ["METHODS", "DISTRIBUTIONS", "Parameter", "SweepSpec", "SweepConfigError", "set_key", "get_key"]
 
 #: The methods, and what each needs.
 METHODS = ("grid", "variants", "lhs", "morris", "sobol", "seeds")
@@ -46,15 +46,25 @@ class SweepConfigError(StudyConfigError):
         self.args = (head + ":\n  " + "\n  ".join(self.problems),)
 
 
+#: Distributions a sampled parameter may follow (SALib's names), and what
+#: its ``range`` then means.
+DISTRIBUTIONS = {"uniform": ("unif", "[low, high]"), "normal": ("norm", "[mean, standard deviation]"),
+                 "lognormal": ("lognorm", "[mean, standard deviation] of the logarithm"),
+                 "triangular": ("triang", "[low, high], the peak half way")}
+
+
 @dataclass(frozen=True)
 class Parameter:
-    """One swept key: listed ``values``, or a ``range`` (lo, hi) sampled by
-    the method (``levels`` points for a grid)."""
+    """One swept key: listed ``values``, or a ``range`` sampled by the method
+    (``levels`` points for a grid); ``dist`` for the methods that sample a
+    distribution (lhs, sobol): uniform (default), normal, lognormal,
+    triangular (`DISTRIBUTIONS` says what the range then means)."""
 
     key: str
     values: tuple[Any, ...] = ()
     range: tuple[float, float] | None = None
     integer: bool = False
+    dist: str = "uniform"
 
     def grid(self, levels: int) -> tuple[Any, ...]:
         if self.values:
@@ -195,28 +205,35 @@ class SweepSpec:
             if not isinstance(item, dict) or "key" not in item:
                 problems.append(at(t, None) + "each [[parameters]] needs a key")
                 continue
-            extra = set(item) - {"key", "values", "range", "integer"}
+            extra = set(item) - {"key", "values", "range", "integer", "dist"}
             if extra:
                 problems.append(at(t, sorted(extra)[0]) + f"unknown key(s) {sorted(extra)}; a parameter "
-                                "has key, values or range, integer")
+                                "has key, values or range, integer, dist")
             vals = item.get("values")
             rng = item.get("range")
             if (vals is None) == (rng is None):
                 problems.append(at(t, "key") + f"parameter {item['key']!r}: give values = [...] or "
                                 "range = [low, high], one of them")
                 continue
+            dist = str(item.get("dist", "uniform"))
+            if dist not in DISTRIBUTIONS:
+                problems.append(at(t, "dist") + f"parameter {item['key']!r}: dist {dist!r} is not known; "
+                                f"use one of {', '.join(DISTRIBUTIONS)}")
+                continue
+            spread = dist in ("normal", "lognormal")
             if rng is not None and not (isinstance(rng, list) and len(rng) == 2
                                         and all(isinstance(v, (int, float)) and math.isfinite(v) for v in rng)
-                                        and rng[0] < rng[1]):
-                problems.append(at(t, "range") + f"parameter {item['key']!r}: range must be [low, high] "
-                                f"with low < high; got {rng!r}")
+                                        and (rng[1] > 0 if spread else rng[0] < rng[1])):
+                problems.append(at(t, "range") + f"parameter {item['key']!r}: range must be "
+                                f"{DISTRIBUTIONS[dist][1]} ({'standard deviation > 0' if spread else 'low < high'}); "
+                                f"got {rng!r}")
                 continue
             if vals is not None and (not isinstance(vals, list) or not vals):
                 problems.append(at(t, "values") + f"parameter {item['key']!r}: values must be a non-empty list")
                 continue
             params.append(Parameter(str(item["key"]), tuple(vals or ()),
                                     None if rng is None else (float(rng[0]), float(rng[1])),
-                                    bool(item.get("integer", False))))
+                                    bool(item.get("integer", False)), dist))
         spec = cls(study or Study.default(), str(raw.get("method", "grid")), params,
                    int(raw.get("samples", 8)), int(raw.get("seed", 1)), int(raw.get("levels", 3)), source)
         problems += [at(("parameters", next((i for i, p in enumerate(params) if p.key in msg), 0)), "key") + msg
@@ -242,6 +259,13 @@ class SweepSpec:
         if self.method in ("lhs", "morris", "sobol"):
             out += [f"parameter {p.key!r}: method {self.method!r} samples a range; give range = [low, high]"
                     for p in self.parameters if p.range is None]
+        for p in self.parameters:
+            if p.dist not in DISTRIBUTIONS:
+                out.append(f"parameter {p.key!r}: dist {p.dist!r} is not known; use one of "
+                           f"{', '.join(DISTRIBUTIONS)}")
+            elif p.dist != "uniform" and self.method not in ("lhs", "sobol"):
+                out.append(f"parameter {p.key!r}: dist {p.dist!r} needs a method that samples a "
+                           f"distribution (lhs, sobol), not {self.method!r}")
         if self.method == "variants":
             n = {len(p.values) for p in self.parameters}
             if len(n) > 1 or any(p.range is not None for p in self.parameters):
@@ -255,6 +279,10 @@ class SweepSpec:
                 out.append(f"parameter {exc.args[0]}")
                 continue
             probes = list(p.values) if p.values else list(p.range or ())
+            if p.range is not None and p.dist == "normal":
+                probes = [p.range[0] - 3 * p.range[1], p.range[0] + 3 * p.range[1]]
+            elif p.range is not None and p.dist == "lognormal":
+                probes = [math.exp(p.range[0] - 3 * p.range[1]), math.exp(p.range[0] + 3 * p.range[1])]
             for v in probes[:50]:
                 cfg = self.study.to_dict()
                 set_key(cfg, p.key, type(old)(v) if isinstance(old, (int, float)) and not isinstance(old, bool)

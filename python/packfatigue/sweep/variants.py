@@ -54,8 +54,16 @@ def need(module: str) -> Any:
 
 def salib_problem(spec: SweepSpec) -> dict[str, Any]:
     """The SALib problem of the ranged parameters."""
-    return {"num_vars": len(spec.parameters), "names": [p.key for p in spec.parameters],
-            "bounds": [list(p.range) for p in spec.parameters if p.range is not None]}
+    from .spec import DISTRIBUTIONS
+
+    problem: dict[str, Any] = {"num_vars": len(spec.parameters), "names": [p.key for p in spec.parameters],
+                               "bounds": [list(p.range) for p in spec.parameters if p.range is not None]}
+    if any(p.dist != "uniform" for p in spec.parameters):
+        problem["dists"] = [DISTRIBUTIONS[p.dist][0] for p in spec.parameters]
+        # SALib's triangular takes [low, high, peak as a fraction of the width]
+        problem["bounds"] = [b + [0.5] if p.dist == "triangular" else b
+                             for b, p in zip(problem["bounds"], spec.parameters)]
+    return problem
 
 
 def _matrix(spec: SweepSpec) -> list[dict[str, Any]]:
