@@ -159,7 +159,8 @@ def test_seed_replicates_give_an_interval(reduced, tmp_path):
     ('method = "grid"\n[[parameters]]\nkey = "roads.cobbles.joint_depth_m"\nvalues = [0.01]\n',
      r"no road named 'cobbles'"),
     ('method = "grid"\n[[parameters]]\nkey = "damage.beta"\nvalues = [-1.0]\n', r"'damage.beta' = -1.0: .*must be > 0"),
-    ('method = "morris"\n[[parameters]]\nkey = "damage.beta"\nvalues = [3.0, 4.0]\n', r"samples a range"),
+    ('method = "lhs"\n[[parameters]]\nkey = "damage.beta"\nvalues = [3.0, 4.0]\ndist = "normal"\n',
+     r"a distribution \(dist = 'normal'\) needs a range, not values"),
     ('method = "grid"\n[[parameters]]\nkey = "damage.beta"\nrange = [5.0, 3.0]\n', r"sweep.toml:4: .*low < high"),
     ('method = "annealing"\n', r"method 'annealing' is not known"),
     ('methd = "grid"\n', r"sweep.toml:1: unknown key 'methd'"),
@@ -228,3 +229,15 @@ def test_distributions_for_the_sampling_methods():
         sweep(pf.Study.default(), [Parameter("damage.beta", range=(5.0, 0.5), dist="normal")], method="morris")
     with pytest.raises(SweepConfigError, match="dist 'poisson' is not known"):
         sweep(pf.Study.default(), [Parameter("damage.beta", range=(3.0, 6.0), dist="poisson")], method="lhs")
+
+
+def test_morris_takes_listed_values_as_its_levels():
+    # the issue's own example: beta given as four values, sampled by Morris
+    spec = SweepSpec(pf.Study.default(), "morris",
+                     [Parameter("damage.beta", (3.0, 4.0, 5.0, 6.0)), Parameter("x", range=(0.0, 1.0))],
+                     samples=8, seed=5)
+    res = run_spec(spec, client="inprocess", evaluate=lambda p: {1: 10.0 ** (p["damage.beta"] + 0.1 * p["x"])})
+    assert set(res.table["damage.beta"].unique().to_list()) <= {3.0, 4.0, 5.0, 6.0}
+    s = {r["parameter"]: r for r in res.sensitivity.iter_rows(named=True)}
+    # y = beta + 0.1 x: beta's elementary effect dominates, x's is 0.1 per unit of its [0, 1]
+    assert s["damage.beta"]["mu_star"] > 10 * s["x"]["mu_star"] > 0

@@ -39,17 +39,19 @@ def indices(spec: SweepSpec, table: pl.DataFrame) -> pl.DataFrame | None:
     or when a variant failed (SALib needs every sample)."""
     if spec.method not in ("morris", "sobol") or table.is_empty():
         return None
-    from .variants import need, salib_problem
+    from .variants import need, salib_problem, salib_sample
 
     problem = salib_problem(spec)
     names = problem["names"]
+    x = salib_sample(spec)  # the sample as SALib drew it (listed values: their [0, 1] points)
     rows = []
     for node in sorted(set(table["node"].drop_nulls().to_list())):
         t = table.filter(pl.col("node") == node).sort("variant")
         if t.height != table["variant"].n_unique() or t["ratio_vehicle_to_shaker"].null_count():
             return None
         y = np.log10(t["ratio_vehicle_to_shaker"].to_numpy())
-        x = t.select(names).to_numpy().astype(float)
+        if y.size != x.shape[0]:
+            return None
         if spec.method == "morris":
             r = need("SALib.analyze.morris").analyze(problem, x, y, num_levels=4, seed=spec.seed)
             for k, n in enumerate(names):

@@ -257,8 +257,8 @@ class SweepSpec:
         if len(set(keys)) != len(keys):
             out.append(f"a key is swept twice: {keys}")
         if self.method in ("lhs", "morris", "sobol"):
-            out += [f"parameter {p.key!r}: method {self.method!r} samples a range; give range = [low, high]"
-                    for p in self.parameters if p.range is None]
+            out += [f"parameter {p.key!r}: a distribution (dist = {p.dist!r}) needs a range, not values"
+                    for p in self.parameters if p.range is None and p.dist != "uniform"]
         for p in self.parameters:
             if p.dist not in DISTRIBUTIONS:
                 out.append(f"parameter {p.key!r}: dist {p.dist!r} is not known; use one of "

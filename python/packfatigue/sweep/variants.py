@@ -25,7 +25,7 @@ import numpy as np
 from .._version import __version__
 from .spec import SweepSpec, counting_only, get_key, set_key
 
-__all__ = ["Variant", "variants", "salib_problem", "apply", "group_key", "need"]
+__all__ = ["Variant", "variants", "salib_problem", "salib_sample", "apply", "group_key", "need"]
 
 
 @dataclass(frozen=True)
@@ -56,8 +56,10 @@ def salib_problem(spec: SweepSpec) -> dict[str, Any]:
     """The SALib problem of the ranged parameters."""
     from .spec import DISTRIBUTIONS
 
+    # a parameter of listed values is sampled on [0, 1] and mapped to its list
     problem: dict[str, Any] = {"num_vars": len(spec.parameters), "names": [p.key for p in spec.parameters],
-                               "bounds": [list(p.range) for p in spec.parameters if p.range is not None]}
+                               "bounds": [list(p.range) if p.range is not None else [0.0, 1.0]
+                                          for p in spec.parameters]}
     if any(p.dist != "uniform" for p in spec.parameters):
         problem["dists"] = [DISTRIBUTIONS[p.dist][0] for p in spec.parameters]
         # SALib's triangular takes [low, high, peak as a fraction of the width]
@@ -77,6 +79,22 @@ def _matrix(spec: SweepSpec) -> list[dict[str, Any]]:
     if spec.method == "seeds":
         base = spec.study.seed
         return [{"seed": base + i} for i in range(spec.samples)]
+    out = []
+    for row in salib_sample(spec):
+        out.append({p.key: _value(p, float(v)) for p, v in zip(ps, row)})
+    return out
+
+
+def _value(p: Any, v: float) -> Any:
+    if p.range is None:  # listed values: [0, 1] in len(values) equal parts
+        return p.values[min(len(p.values) - 1, int(v * len(p.values)))]
+    return int(round(v)) if p.integer else float(v)
+
+
+def salib_sample(spec: SweepSpec) -> np.ndarray:
+    """SALib's sample for the method (``(n_variants, n_parameters)``, in the
+    problem's bounds), the same for the same spec and seed; the analysis
+    takes it back."""
     problem = salib_problem(spec)
     if spec.method == "lhs":
         x = need("SALib.sample.latin").sample(problem, spec.samples, seed=spec.seed)
@@ -85,10 +103,7 @@ def _matrix(spec: SweepSpec) -> list[dict[str, Any]]:
     else:
         x = need("SALib.sample.sobol").sample(problem, spec.samples, calc_second_order=False,
                                               seed=spec.seed)
-    out = []
-    for row in np.asarray(x):
-        out.append({p.key: (int(round(v)) if p.integer else float(v)) for p, v in zip(ps, row)})
-    return out
+    return np.asarray(x)
 
 
 def variants(spec: SweepSpec) -> list[Variant]:
