@@ -24,6 +24,7 @@ nav:
       - Simulation: simulation.md
       - The study: study.md
       - Sweeps: sweep.md
+      - Damage spectra: tailoring.md
   - Architecture: architecture.md
   - Conventions: conventions.md
   - Benchmarks: benchmarks.md
@@ -36,6 +37,7 @@ nav:
       - Simulation: reference/simulate.md
       - Study: reference/study.md
       - Sweeps: reference/sweep.md
+      - Damage spectra: reference/tailoring.md
 
 markdown_extensions:
   - toc:

@@ -60,6 +60,7 @@ from .simulate import (
 )
 from .study import Study, StudyConfigError, StudyResult, repetitions_for_distance
 from .sweep import SweepResult, sweep
+from .tailoring import ers, ers_from_psd, fds, fds_from_psd
 
 __all__ = [
     "__version__",
@@ -117,4 +118,9 @@ __all__ = [
     # sweeps and sensitivity (Dask distributed, SALib)
     "sweep",
     "SweepResult",
+    # fatigue damage and extreme response spectra
+    "fds",
+    "ers",
+    "fds_from_psd",
+    "ers_from_psd",
 ]

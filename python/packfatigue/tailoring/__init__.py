@@ -1,0 +1,15 @@
+"""Beyond the verdict: fatigue damage spectra and extreme response spectra
+(Lalanne's mission synthesis), from time signals and from PSDs
+(``docs/tailoring.md``).
+
+>>> import packfatigue as pf
+>>> p = pf.PsdProfile([10.0, 100.0], [0.01, 0.01])
+>>> float(pf.fds_from_psd(p, 60.0, f0_hz=[50.0])[0]) > 0
+True
+"""
+
+from __future__ import annotations
+
+from .fds import ers, ers_from_psd, fds, fds_from_psd, oscillator_response
+
+__all__ = ["fds", "ers", "fds_from_psd", "ers_from_psd", "oscillator_response"]

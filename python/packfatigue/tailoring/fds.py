@@ -1,0 +1,203 @@
+"""Fatigue damage spectrum (FDS) and extreme response spectrum (ERS), as in
+Lalanne (*Mechanical Vibration and Shock Analysis*, vol. 5, *Specification
+Development*): the response of single-degree-of-freedom oscillators of
+natural frequency ``f0`` and quality factor ``Q`` (damping ratio 1 / (2 Q))
+to a base acceleration, counted by rainflow (FDS: ``sum of range**b``, no
+material constants) or taken at its largest (ERS).
+
+The response is the relative displacement ``z`` [m] of
+``z'' + (w0 / Q) z' + w0^2 z = -a(t)``, or the pseudo-velocity
+``w0 z`` [m/s]. From a time signal each oscillator is stepped exactly
+(first-order hold, `packfatigue.simulate_modal`) and counted by the
+rainflow core; from a PSD the Gaussian closed forms are used:
+
+* ``m_k = int f^k |H(f)|^2 G(f) df`` (H the oscillator's transfer function
+  from base acceleration to the response), ``n0+ = sqrt(m2 / m0)`` the
+  rate of up-crossings of zero;
+* FDS ``= n0+ T (2 sqrt(2 m0))^b Gamma(1 + b / 2)`` (narrow band: one cycle
+  per up-crossing, Rayleigh amplitudes, range = 2 x amplitude);
+* ERS ``= sqrt(m0) (sqrt(2 ln(n0+ T)) + 0.5772 / sqrt(2 ln(n0+ T)))``, the
+  expected largest peak over ``T`` (Davenport).
+
+>>> import numpy as np
+>>> from packfatigue.tailoring.fds import fds
+>>> fs = 2000.0
+>>> t = np.arange(20000) / fs
+>>> a = 9.81 * np.sin(2 * np.pi * 30.0 * t)            # 1 g at 30 Hz, 10 s
+>>> d = fds(a, fs, f0_hz=[30.0], q=10.0, b=5.0)
+>>> d.shape
+(1,)
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from .._validate import positive
+from ..excitation.psd import PsdProfile
+from ..fatigue import pseudo_damage
+from ..simulate.modal import simulate_modal
+from ..simulate.rates import SampleRateWarning
+
+__all__ = ["fds", "ers", "fds_from_psd", "ers_from_psd", "oscillator_response", "Response"]
+
+Response = Literal["displacement", "pseudo_velocity"]
+
+#: Samples x oscillators held at once (the signal is stepped in groups of f0).
+BLOCK = 40_000_000
+
+
+def _f0(f0_hz: Any, fs_hz: float | None) -> np.ndarray:
+    f = np.atleast_1d(np.asarray(f0_hz, dtype=float))
+    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+        raise ValueError(f"f0_hz must be natural frequencies > 0 [Hz]; got {f0_hz!r}")
+    if fs_hz is not None and f.max() >= fs_hz / 2:
+        raise ValueError(f"f0_hz up to {f.max():g} Hz: an oscillator at or above fs_hz / 2 = "
+                         f"{fs_hz / 2:g} Hz cannot be seen in the signal; keep f0 below the Nyquist "
+                         "frequency (ten samples per period resolve its peaks within 5 %)")
+    return f
+
+
+def _check(q: float, b: float, response: str) -> tuple[float, float]:
+    qq, bb = positive(q, "q", "-"), positive(b, "b", "-")
+    if qq <= 0.5:
+        raise ValueError(f"q = {q}: a quality factor of 0.5 or less is critically damped; give q > 0.5")
+    if response not in ("displacement", "pseudo_velocity"):
+        raise ValueError(f"response must be 'displacement' or 'pseudo_velocity'; got {response!r}")
+    return qq, bb
+
+
+def oscillator_response(acc_m_per_s2: npt.ArrayLike, fs_hz: float, f0_hz: Any, *, q: float = 10.0,
+                        response: Response = "displacement") -> np.ndarray:
+    """The response of each oscillator, ``(n_f0, n_samples)``: relative
+    displacement [m] or pseudo-velocity [m/s], from rest."""
+    fs = positive(fs_hz, "fs_hz", "Hz")
+    qq, _ = _check(q, 1.0, response)
+    f = _f0(f0_hz, fs)
+    a = np.ascontiguousarray(np.asarray(acc_m_per_s2, dtype=float).reshape(1, -1))
+    if a.shape[1] < 2 or not np.all(np.isfinite(a)):
+        raise ValueError("acc_m_per_s2 must be one finite signal of at least 2 samples [m/s^2]")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SampleRateWarning)  # f0 < fs / 2 checked above
+        r = simulate_modal((f, np.eye(f.size)), a, fs_hz=fs, damping=np.full(f.size, 0.5 / qq),
+                           excitation="base", participation=np.ones((f.size, 1)), outputs=())
+    z = np.asarray(r.modal)
+    return z * (2 * np.pi * f)[:, None] if response == "pseudo_velocity" else z
+
+
+def _groups(n_f0: int, n: int) -> list[slice]:
+    step = max(1, BLOCK // max(n, 1))
+    return [slice(k, min(n_f0, k + step)) for k in range(0, n_f0, step)]
+
+
+def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.0, b: float = 5.0,
+        response: Response = "displacement", residue: Literal["half", "discard", "full"] = "half",
+        repeats: int = 1) -> np.ndarray:
+    """The fatigue damage spectrum of a base acceleration [m/s^2] at ``fs_hz``.
+
+    Parameters
+    ----------
+    f0_hz : array_like
+        Natural frequencies [Hz], below ``fs_hz / 2``.
+    q : float
+        Quality factor (damping ratio 1 / (2 q)); default 10.
+    b : float
+        Basquin exponent; default 5.
+    response : {"displacement", "pseudo_velocity"}
+        ``z`` [m] or ``2 pi f0 z`` [m/s].
+    repeats : int
+        The signal repeated end to end: the block is stepped twice and the
+        second pass, the steady response to the repeated drive, is counted
+        ``repeats`` times exactly (as `packfatigue.pseudo_damage`). For a
+        block that repeats seamlessly (a synthesised drive, whole periods).
+
+    Returns
+    -------
+    ndarray, shape ``(n_f0,)``
+        ``sum range**b`` of each oscillator's response [m^b or (m/s)^b].
+    """
+    fs = positive(fs_hz, "fs_hz", "Hz")
+    _check(q, b, response)
+    f = _f0(f0_hz, fs)
+    a = np.asarray(acc_m_per_s2, dtype=float).reshape(-1)
+    if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
+        raise ValueError(f"repeats must be a whole number >= 1; got {repeats!r}")
+    n = a.size
+    drive = np.concatenate([a, a]) if repeats > 1 else a
+    out = np.empty(f.size)
+    for g in _groups(f.size, drive.size):
+        z = oscillator_response(drive, fs, f[g], q=q, response=response)
+        if repeats > 1:
+            z = np.ascontiguousarray(z[:, n:])
+        out[g] = np.atleast_1d(pseudo_damage(z, beta=b, residue=residue, repeats=int(repeats)))
+    return out
+
+
+def ers(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.0,
+        response: Response = "displacement") -> np.ndarray:
+    """The extreme response spectrum: each oscillator's largest absolute
+    response [m or m/s], shape ``(n_f0,)``."""
+    fs = positive(fs_hz, "fs_hz", "Hz")
+    f = _f0(f0_hz, fs)
+    a = np.asarray(acc_m_per_s2, dtype=float).reshape(-1)
+    out = np.empty(f.size)
+    for g in _groups(f.size, a.size):
+        out[g] = np.abs(oscillator_response(a, fs, f[g], q=q, response=response)).max(axis=1)
+    return out
+
+
+def _moments(profile: PsdProfile, f0: float, q: float, response: str) -> tuple[float, float]:
+    """``m0`` and ``m2`` (in Hz^2) of an oscillator's response to the profile."""
+    p = profile.to_unit("(m/s^2)^2/Hz")
+    lo, hi = p.f_min_hz, p.f_max_hz
+    # a fine log grid, denser around the resonance (half-power band f0 / Q)
+    grid = np.unique(np.concatenate([
+        np.geomspace(lo, hi, 4000),
+        np.clip(f0 * (1 + np.linspace(-6, 6, 2001) / q), lo, hi)]))
+    w, w0 = 2 * np.pi * grid, 2 * np.pi * f0
+    h2 = 1.0 / ((w0**2 - w**2) ** 2 + (w0 * w / q) ** 2)
+    if response == "pseudo_velocity":
+        h2 = h2 * w0**2
+    from scipy.integrate import trapezoid  # numpy's is np.trapz before 2.0
+
+    g = p.at(grid) * h2
+    return float(trapezoid(g, grid)), float(trapezoid(g * grid**2, grid))
+
+
+def fds_from_psd(profile: PsdProfile, duration_s: float, *, f0_hz: Any, q: float = 10.0,
+                 b: float = 5.0, response: Response = "displacement") -> np.ndarray:
+    """The FDS of a Gaussian stationary drive of this PSD (g^2/Hz or
+    (m/s^2)^2/Hz) lasting ``duration_s`` [s]: ``n0+ T (2 sqrt(2 m0))^b
+    Gamma(1 + b / 2)`` per f0 (module docs)."""
+    if not isinstance(profile, PsdProfile):
+        raise TypeError(f"profile must be a packfatigue.PsdProfile; got {type(profile).__name__}")
+    t = positive(duration_s, "duration_s", "s")
+    qq, bb = _check(q, b, response)
+    out = []
+    for f0 in _f0(f0_hz, None):
+        m0, m2 = _moments(profile, float(f0), qq, response)
+        n0 = math.sqrt(m2 / m0) if m0 > 0 else 0.0
+        out.append(n0 * t * (2 * math.sqrt(2 * m0)) ** bb * math.gamma(1 + bb / 2))
+    return np.asarray(out)
+
+
+def ers_from_psd(profile: PsdProfile, duration_s: float, *, f0_hz: Any, q: float = 10.0,
+                 response: Response = "displacement") -> np.ndarray:
+    """The expected largest response over ``duration_s`` of a Gaussian drive
+    of this PSD (Davenport's peak factor), per f0 [m or m/s]."""
+    if not isinstance(profile, PsdProfile):
+        raise TypeError(f"profile must be a packfatigue.PsdProfile; got {type(profile).__name__}")
+    t = positive(duration_s, "duration_s", "s")
+    qq, _ = _check(q, 1.0, response)
+    out = []
+    for f0 in _f0(f0_hz, None):
+        m0, m2 = _moments(profile, float(f0), qq, response)
+        nt = max(math.sqrt(m2 / m0) * t, math.e) if m0 > 0 else math.e
+        k = math.sqrt(2 * math.log(nt))
+        out.append(math.sqrt(m0) * (k + 0.5772 / k))
+    return np.asarray(out)
