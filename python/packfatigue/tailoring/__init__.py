@@ -11,5 +11,7 @@ True
 from __future__ import annotations
 
 from .fds import ers, ers_from_psd, fds, fds_from_psd, oscillator_response
+from .mission import EquivalentPsd, equivalent_psd, mission_ers, mission_fds, shaker_fds
 
-__all__ = ["fds", "ers", "fds_from_psd", "ers_from_psd", "oscillator_response"]
+__all__ = ["fds", "ers", "fds_from_psd", "ers_from_psd", "oscillator_response", "mission_fds",
+           "mission_ers", "shaker_fds", "equivalent_psd", "EquivalentPsd"]

@@ -97,7 +97,7 @@ def _groups(n_f0: int, n: int) -> list[slice]:
 
 def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.0, b: float = 5.0,
         response: Response = "displacement", residue: Literal["half", "discard", "full"] = "half",
-        repeats: int = 1) -> np.ndarray:
+        repeats: int = 1, periodic: bool = True) -> np.ndarray:
     """The fatigue damage spectrum of a base acceleration [m/s^2] at ``fs_hz``.
 
     Parameters
@@ -111,10 +111,14 @@ def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.
     response : {"displacement", "pseudo_velocity"}
         ``z`` [m] or ``2 pi f0 z`` [m/s].
     repeats : int
-        The signal repeated end to end: the block is stepped twice and the
-        second pass, the steady response to the repeated drive, is counted
-        ``repeats`` times exactly (as `packfatigue.pseudo_damage`). For a
-        block that repeats seamlessly (a synthesised drive, whole periods).
+        The signal repeated end to end, counted exactly (as
+        `packfatigue.pseudo_damage`).
+    periodic : bool
+        With ``repeats``: True (default) for a block that repeats
+        seamlessly (a synthesised drive, whole periods): it is stepped twice
+        and the second pass, the steady response to the repeated drive, is
+        counted. False for passes that each start from rest (a road driven
+        again): the one pass's response is counted ``repeats`` times.
 
     Returns
     -------
@@ -128,11 +132,12 @@ def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.
     if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
         raise ValueError(f"repeats must be a whole number >= 1; got {repeats!r}")
     n = a.size
-    drive = np.concatenate([a, a]) if repeats > 1 else a
+    twice = repeats > 1 and periodic
+    drive = np.concatenate([a, a]) if twice else a
     out = np.empty(f.size)
     for g in _groups(f.size, drive.size):
         z = oscillator_response(drive, fs, f[g], q=q, response=response)
-        if repeats > 1:
+        if twice:
             z = np.ascontiguousarray(z[:, n:])
         out[g] = np.atleast_1d(pseudo_damage(z, beta=b, residue=residue, repeats=int(repeats)))
     return out
