@@ -30,6 +30,7 @@ from .fatigue import (
     pseudo_damage,
     rainflow,
     rainflow_matrix,
+    spectral_damage,
 )
 from .modes import (
     MAC_GOOD,
@@ -70,6 +71,7 @@ __all__ = [
     "rainflow_matrix",
     "RainflowMatrix",
     "RainflowCounter",
+    "spectral_damage",
     # signals
     "read_signal",
     # structures and modes

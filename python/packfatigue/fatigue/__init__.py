@@ -12,6 +12,8 @@ counted in the Rust core.
 from __future__ import annotations
 
 from .rainflow import RainflowMatrix, pseudo_damage, rainflow, rainflow_matrix
+from .spectral import spectral_damage
 from .streaming import RainflowCounter
 
-__all__ = ["rainflow", "pseudo_damage", "rainflow_matrix", "RainflowMatrix", "RainflowCounter"]
+__all__ = ["rainflow", "pseudo_damage", "rainflow_matrix", "RainflowMatrix", "RainflowCounter",
+           "spectral_damage"]
