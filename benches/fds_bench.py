@@ -26,6 +26,7 @@ def main() -> None:
     t = time.perf_counter()
     ours = pf.fds(acc, fs, f0_hz=f0, q=10.0, b=5.0)
     t_ours = time.perf_counter() - t
+    assert np.all(np.isfinite(ours) & (ours > 0))
     few = (100.0, 300.0, 100.0)  # FatigueDS: f0 from 100 to 300 Hz by 100
     s = FatigueDS.Spectrum(freq_data=few, Q=10)
     t = time.perf_counter()
