@@ -193,7 +193,16 @@ def _client(client: Any, n_tasks: int) -> tuple[Any, Any]:
     if address:
         return Client(address), None
     n = max(1, min(os.cpu_count() or 1, n_tasks))
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+    try:
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+    except Exception as exc:  # Dask spawns its workers: a script needs the __main__ guard
+        from ..study import StudyError
+
+        raise StudyError(
+            f"the local Dask cluster did not start ({type(exc).__name__}: {exc}). Dask starts its "
+            "workers by spawning Python processes, which import the calling script again: put "
+            "the sweep under `if __name__ == \"__main__\":`, or run it with client=\"inprocess\" "
+            "or from the `packfatigue sweep` command") from exc
     return Client(cluster), cluster
 
 
