@@ -129,17 +129,27 @@ def test_library_sections(tmp_path, kind, dims, a, i1, i2, j, card):
     assert sec.shear_area_y is None  # Euler-Bernoulli
 
 
-def test_library_cantilever_matches_the_closed_form(tmp_path):
-    # 40 elements of a 1 m steel ROD cantilever: first bending within 1e-5 of
-    # 1.8751^2 sqrt(E I / (rho A L^4)) / (2 pi)
-    n, r = 40, 0.01
+@pytest.mark.parametrize("kind, dims, i_low, i_high", [
+    ("ROD", "0.01", math.pi * 0.01**4 / 4, math.pi * 0.01**4 / 4),
+    # a 20 x 10 mm BAR: bending about its weak axis first (b h^3 / 12 with h = 10 mm)
+    ("BAR", "0.02,0.01", 0.02 * 0.01**3 / 12, 0.01 * 0.02**3 / 12),
+])
+def test_library_cantilever_matches_the_closed_form(tmp_path, kind, dims, i_low, i_high):
+    # 40 elements of a 1 m steel cantilever: the first bending mode in each
+    # plane within 1e-5 of 1.8751^2 sqrt(E I / (rho A L^4)) / (2 pi)
+    n = 40
     grids = "".join(f"GRID,{k + 1},,{k / n},0.,0.{',,123456' if k == 0 else ''}\n" for k in range(n + 1))
-    bars = "".join(f"CBAR,{k + 1},1,{k + 1},{k + 2},0.,0.,1.\n" for k in range(n))
-    m = _read(_deck(tmp_path, "PARAM,COUPMASS,1\n" + MAT + "PBARL,1,1,,ROD\n,0.01\n" + grids + bars))
-    f = pf.modes(m, n_modes=1).frequencies_hz[0]
-    i, a = math.pi * r**4 / 4, math.pi * r**2
-    want = 1.875104**2 * math.sqrt(E * i / (RHO * a)) / (2 * math.pi)
-    assert f == pytest.approx(want, rel=1e-5)
+    bars = "".join(f"CBAR,{k + 1},1,{k + 1},{k + 2},0.,1.,0.\n" for k in range(n))
+    m = _read(_deck(tmp_path, "PARAM,COUPMASS,1\n" + MAT + f"PBARL,1,1,,{kind}\n,{dims}\n" + grids + bars))
+    md = pf.modes(m, n_modes=4, method="dense")
+    f = md.frequencies_hz
+    a = m._beams[1].section.area
+    for i in (i_low, i_high):
+        want = 1.875104**2 * math.sqrt(E * i / (RHO * a)) / (2 * math.pi)
+        assert np.min(np.abs(f / want - 1)) < 1e-5, (kind, f, want)
+    if kind == "BAR":  # the weak axis: DIM2 (10 mm) lies along z, so the first mode moves in z
+        tip = md.shapes[md.rows([n + 1], "23"), 0]
+        assert abs(tip[1]) > 100 * abs(tip[0]), tip
 
 
 # ---------------------------------------------------- coordinate systems
