@@ -32,7 +32,7 @@ rainflow core; from a PSD the Gaussian closed forms are used:
 from __future__ import annotations
 
 import math
-import warnings
+import os
 from typing import Any, Literal
 
 import numpy as np
@@ -42,7 +42,6 @@ from .._validate import positive
 from ..excitation.psd import PsdProfile
 from ..fatigue import pseudo_damage
 from ..simulate.modal import simulate_modal
-from ..simulate.rates import SampleRateWarning
 
 __all__ = ["fds", "ers", "fds_from_psd", "ers_from_psd", "oscillator_response", "Response"]
 
@@ -82,17 +81,34 @@ def oscillator_response(acc_m_per_s2: npt.ArrayLike, fs_hz: float, f0_hz: Any, *
     a = np.ascontiguousarray(np.asarray(acc_m_per_s2, dtype=float).reshape(1, -1))
     if a.shape[1] < 2 or not np.all(np.isfinite(a)):
         raise ValueError("acc_m_per_s2 must be one finite signal of at least 2 samples [m/s^2]")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", SampleRateWarning)  # f0 < fs / 2 checked above
-        r = simulate_modal((f, np.eye(f.size)), a, fs_hz=fs, damping=np.full(f.size, 0.5 / qq),
-                           excitation="base", participation=np.ones((f.size, 1)), outputs=())
+    # f0 < fs / 2 is checked above, so the integrator has no sample-rate
+    # warning to give (and no warnings filter is touched: this runs in threads)
+    r = simulate_modal((f, np.eye(f.size)), a, fs_hz=fs, damping=np.full(f.size, 0.5 / qq),
+                       excitation="base", participation=np.ones((f.size, 1)), outputs=())
     z = np.asarray(r.modal)
     return z * (2 * np.pi * f)[:, None] if response == "pseudo_velocity" else z
 
 
 def _groups(n_f0: int, n: int) -> list[slice]:
-    step = max(1, BLOCK // max(n, 1))
+    """Groups of oscillators, at most `BLOCK` samples held per group and at
+    least two groups per core when there are enough oscillators."""
+    workers = max(1, os.cpu_count() or 1)
+    step = max(1, min(BLOCK // max(n, 1), -(-n_f0 // (2 * workers))))
     return [slice(k, min(n_f0, k + step)) for k in range(0, n_f0, step)]
+
+
+def _each(groups: list[slice], work: Any) -> None:
+    """Run ``work(group)`` for every group, on a thread per core (the core
+    releases the GIL while it steps and counts)."""
+    workers = min(len(groups), max(1, os.cpu_count() or 1))
+    if workers <= 1:
+        for g in groups:
+            work(g)
+        return
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        list(pool.map(work, groups))
 
 
 def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.0, b: float = 5.0,
@@ -135,11 +151,14 @@ def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.
     twice = repeats > 1 and periodic
     drive = np.concatenate([a, a]) if twice else a
     out = np.empty(f.size)
-    for g in _groups(f.size, drive.size):
+
+    def work(g: slice) -> None:
         z = oscillator_response(drive, fs, f[g], q=q, response=response)
         if twice:
             z = np.ascontiguousarray(z[:, n:])
         out[g] = np.atleast_1d(pseudo_damage(z, beta=b, residue=residue, repeats=int(repeats)))
+
+    _each(_groups(f.size, drive.size), work)
     return out
 
 
@@ -151,8 +170,11 @@ def ers(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.
     f = _f0(f0_hz, fs)
     a = np.asarray(acc_m_per_s2, dtype=float).reshape(-1)
     out = np.empty(f.size)
-    for g in _groups(f.size, a.size):
+
+    def work(g: slice) -> None:
         out[g] = np.abs(oscillator_response(a, fs, f[g], q=q, response=response)).max(axis=1)
+
+    _each(_groups(f.size, a.size), work)
     return out
 
 
