@@ -44,7 +44,7 @@ DEFAULT_TOML: str = (resources.files("packfatigue") / "data" / "default_study.to
 #: The default study parsed: where every default of the schema comes from.
 DEFAULTS: dict[str, Any] = tomllib.loads(DEFAULT_TOML)
 
-__all__ = ["DEFAULT_TOML", "StudyConfigError", "validate", "KeyLines", "to_toml"]
+__all__ = ["DEFAULT_TOML", "StudyConfigError", "validate", "KeyLines", "to_toml", "resolve_path"]
 
 # ----------------------------------------------------------------- schema
 @dataclass(frozen=True)
@@ -309,7 +309,8 @@ def _section(ctx: _Ctx, table: tuple[Any, ...], raw: Any, schema: dict[str, Fiel
     return out
 
 
-def _resolve(source: Path | None, value: str) -> Path:
+def resolve_path(source: Path | None, value: str) -> Path:
+    """A path of a study key: ``~`` expanded, relative to the study file's folder."""
     p = Path(value).expanduser()
     if not p.is_absolute() and source is not None:
         p = source.parent / p
@@ -325,7 +326,7 @@ def _check_profile(ctx: _Ctx, t: tuple[Any, ...], nm: str | None, prof: str | li
     out = []
     for item in [prof] if isinstance(prof, str) else prof:
         if item.lower().endswith(".csv") or "/" in item:
-            p = _resolve(source, item)
+            p = resolve_path(source, item)
             if not p.exists():
                 ctx.add(t, "profile", _label(t, "profile", nm),
                         f"no PSD profile file at {p}; give a CSV breakpoint table or a "
@@ -441,7 +442,7 @@ def validate(raw: dict[str, Any], *, source: Path | None = None, text: str | Non
                         "roads and shakers need distinct names")
             snames.add(nm)
         if "measured" in out:
-            p = _resolve(source, out["measured"])
+            p = resolve_path(source, out["measured"])
             if p.suffix.lower() not in MEASURED_SUFFIXES:
                 ctx.add(t, "measured", _label(t, "measured", nm),
                         f"unknown file type {p.suffix!r}; use one of {', '.join(MEASURED_SUFFIXES)}")
@@ -478,7 +479,7 @@ def validate(raw: dict[str, Any], *, source: Path | None = None, text: str | Non
                         f"the example {k} is built in SI units; {ukey} is the unit system of a "
                         f"Nastran file: remove it, or name a file in {k}")
             continue
-        p = _resolve(source, v)
+        p = resolve_path(source, v)
         if p.suffix.lower() not in NASTRAN_SUFFIXES:
             ctx.add(ts, k, _label(ts, k),
                     f"{v!r} is neither \"example\" nor a Nastran bulk-data file "

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..simulate.fixture import Fixture, per_attachment_dof
 from ..structure import example_fixture, read_bdf
+from .config import resolve_path
 
 __all__ = ["FIXTURE_KEYS", "build_fixture"]
 
@@ -42,13 +43,6 @@ FIXTURE_KEYS: dict[str, tuple[str, ...]] = {
 
 _STIFF = ("kx_n_per_m", "ky_n_per_m", "kz_n_per_m")
 _DAMP = ("cx_n_s_per_m", "cy_n_s_per_m", "cz_n_s_per_m")
-
-
-def _resolve(source: Path | None, value: str) -> Path:
-    p = Path(value).expanduser()
-    if not p.is_absolute() and source is not None:
-        p = source.parent / p
-    return p
 
 
 def _constants(value: Any, key: str) -> Any:
@@ -112,7 +106,7 @@ def build_fixture(sh: dict[str, Any], i: int, battery: Any, attachments: list[in
             kv = sh["fixture_stiffness_n_per_m"]
             cv = _constants(sh.get("fixture_damping_n_s_per_m", 0.0), "fixture_damping_n_s_per_m")
             if isinstance(kv, str):
-                k, c_file = _per_point_csv(_resolve(source, kv), attachments)
+                k, c_file = _per_point_csv(resolve_path(source, kv), attachments)
                 if c_file is not None and "fixture_damping_n_s_per_m" in sh:
                     raise ValueError("the dampers are given twice: in the CSV file and in "
                                      "fixture_damping_n_s_per_m; keep one")
@@ -141,7 +135,7 @@ def _model_fixture(sh: dict[str, Any], battery: Any, source: Path | None) -> Fix
         label = "example brackets"
         table = sh.get("fixture_table_nodes", ["table"])
     else:
-        path = _resolve(source, spec)
+        path = resolve_path(source, spec)
         if not path.is_file():
             raise ValueError(f"fixture_model: no Nastran file at {path}")
         model = read_bdf(path, units=sh.get("fixture_model_units", "si"),

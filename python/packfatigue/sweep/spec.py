@@ -24,6 +24,7 @@ else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
 from ..study import Study, StudyConfigError
+from ..study.config import resolve_path
 from ..study.keylines import KeyLines
 
 __all__ = ["METHODS", "DISTRIBUTIONS", "Parameter", "SweepSpec", "SweepConfigError", "set_key", "get_key"]
@@ -142,6 +143,16 @@ def set_key(config: dict[str, Any], key: str, value: Any) -> None:
         config[parts[0]][parts[1]] = value
 
 
+def value_like(old: Any, v: Any) -> Any:
+    """``v`` with the type of the value it replaces (a float for an integer
+    key given a fraction; other kinds as they are)."""
+    if isinstance(old, bool) or not isinstance(old, (int, float)):
+        return v
+    if isinstance(old, int) and not float(v).is_integer():
+        return float(v)
+    return type(old)(v)
+
+
 def counting_only(key: str) -> bool:
     """Whether changing ``key`` needs no new simulation."""
     parts = _path(key)
@@ -191,10 +202,7 @@ class SweepSpec:
             if spec_study == "default":
                 study = Study.default()
             elif isinstance(spec_study, str):
-                sp = Path(spec_study)
-                if not sp.is_absolute() and source is not None:
-                    sp = source.parent / sp
-                study = Study.from_toml(sp)
+                study = Study.from_toml(resolve_path(source, spec_study))
             else:
                 problems.append(at((), "study") + f"study must be \"default\" or a TOML path; got {spec_study!r}")
         except (FileNotFoundError, StudyConfigError) as exc:
@@ -285,8 +293,7 @@ class SweepSpec:
                 probes = [math.exp(p.range[0] - 3 * p.range[1]), math.exp(p.range[0] + 3 * p.range[1])]
             for v in probes[:50]:
                 cfg = self.study.to_dict()
-                set_key(cfg, p.key, type(old)(v) if isinstance(old, (int, float)) and not isinstance(old, bool)
-                        and not (isinstance(old, int) and not float(v).is_integer()) else v)
+                set_key(cfg, p.key, value_like(old, v))
                 try:
                     Study.from_dict(cfg, source=self.study.source)
                 except StudyConfigError as exc:

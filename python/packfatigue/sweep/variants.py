@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from .._version import __version__
-from .spec import SweepSpec, counting_only, get_key, set_key
+from .spec import SweepSpec, counting_only, get_key, set_key, value_like
 
 __all__ = ["Variant", "variants", "salib_problem", "salib_sample", "apply", "group_key", "need"]
 
@@ -120,13 +120,7 @@ def variants(spec: SweepSpec) -> list[Variant]:
 def apply(config: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]:
     """``config`` with the variant's values set (keeping each key's type)."""
     for key, v in params.items():
-        old = get_key(config, key)
-        if isinstance(old, bool) or not isinstance(old, (int, float)):
-            set_key(config, key, v)
-        elif isinstance(old, int) and not float(v).is_integer():
-            set_key(config, key, float(v))
-        else:
-            set_key(config, key, type(old)(v))
+        set_key(config, key, value_like(get_key(config, key), v))
     return config
 
 
