@@ -41,6 +41,16 @@ def rainflow_matrix(
     repeats: int,
 ) -> tuple[npt.NDArray[np.float64], float]: ...
 def finite_min_max(x: npt.NDArray[np.float64]) -> tuple[float, float]: ...
+def fds_ers(
+    a: npt.NDArray[np.float64],
+    fs_hz: float,
+    f0_hz: npt.NDArray[np.float64],
+    zeta: float,
+    beta: float,
+    residue: str,
+    repeats: int,
+    periodic: bool,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 
 @_final_rf
 class RainflowCounter:

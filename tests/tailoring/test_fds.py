@@ -103,3 +103,38 @@ def test_bad_inputs():
         fds(a, 100.0, f0_hz=[10.0], repeats=0)
     with pytest.raises(TypeError, match="PsdProfile"):
         fds_from_psd([1, 2], 10.0, f0_hz=[10.0])
+
+
+def test_the_one_pass_kernel_is_the_response_counted():
+    # the fused kernel against the slow, obviously-correct path: every
+    # oscillator's response kept (simulate_modal) and counted by
+    # pseudo_damage, for f0 across the band (10 of them: one full group of
+    # eight and a partial one), from rest and repeated from rest
+    from packfatigue.fatigue import pseudo_damage
+
+    fs = 2000.0
+    a = np.random.default_rng(11).normal(size=7000) * 5.0
+    f0 = np.geomspace(3.0, 950.0, 10)
+    z = oscillator_response(a, fs, f0, q=7.0)
+    for reps, residue in [(1, "half"), (1, "full"), (1, "discard"), (13, "half")]:
+        d, e = pf.tailoring.fds_ers(a, fs, f0_hz=f0, q=7.0, b=4.0, residue=residue, repeats=reps,
+                                    periodic=False)
+        want = [pseudo_damage(r, beta=4.0, residue=residue, repeats=reps) for r in z]
+        np.testing.assert_allclose(d, want, rtol=1e-11)
+        np.testing.assert_allclose(e, np.abs(z).max(axis=1), rtol=1e-12)
+
+
+def test_a_periodic_drive_is_counted_in_its_steady_state():
+    # the block stepped 30 times end to end from rest (the start-up decays
+    # by exp(-zeta w0 T) per block, e^-19 or less for these f0, and 29
+    # blocks come before the last): the last block's response is the steady
+    # one, counted 5 times
+    from packfatigue.fatigue import pseudo_damage
+
+    fs = 1000.0
+    blk = np.random.default_rng(5).normal(size=1500)
+    f0 = np.array([20.0, 60.0, 300.0])
+    z = oscillator_response(np.tile(blk, 30), fs, f0, q=5.0)[:, -blk.size:]
+    got = fds(blk, fs, f0_hz=f0, q=5.0, b=5.0, repeats=5, periodic=True)
+    want = [pseudo_damage(np.ascontiguousarray(r), beta=5.0, repeats=5) for r in z]
+    np.testing.assert_allclose(got, want, rtol=1e-10)

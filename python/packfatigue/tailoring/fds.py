@@ -8,8 +8,10 @@ material constants) or taken at its largest (ERS).
 The response is the relative displacement ``z`` [m] of
 ``z'' + (w0 / Q) z' + w0^2 z = -a(t)``, or the pseudo-velocity
 ``w0 z`` [m/s]. From a time signal each oscillator is stepped exactly
-(first-order hold, `packfatigue.simulate_modal`) and counted by the
-rainflow core; from a PSD the Gaussian closed forms are used:
+(first-order hold) and counted as it goes, in one pass in the Rust core
+(`oscillator_response` gives the responses themselves, through
+`packfatigue.simulate_modal`); from a PSD the Gaussian closed forms are
+used:
 
 * ``m_k = int f^k |H(f)|^2 G(f) df`` (H the oscillator's transfer function
   from base acceleration to the response), ``n0+ = sqrt(m2 / m0)`` the
@@ -32,7 +34,6 @@ rainflow core; from a PSD the Gaussian closed forms are used:
 from __future__ import annotations
 
 import math
-import os
 from typing import Any, Literal
 
 import numpy as np
@@ -40,16 +41,11 @@ import numpy.typing as npt
 
 from .._validate import positive
 from ..excitation.psd import PsdProfile
-from ..fatigue import pseudo_damage
 from ..simulate.modal import simulate_modal
 
-__all__ = ["fds", "ers", "fds_from_psd", "ers_from_psd", "oscillator_response", "Response"]
+__all__ = ["fds", "ers", "fds_ers", "fds_from_psd", "ers_from_psd", "oscillator_response", "Response"]
 
 Response = Literal["displacement", "pseudo_velocity"]
-
-#: Samples x oscillators held at once (the signal is stepped in groups of f0).
-BLOCK = 40_000_000
-
 
 def _f0(f0_hz: Any, fs_hz: float | None) -> np.ndarray:
     f = np.atleast_1d(np.asarray(f0_hz, dtype=float))
@@ -89,26 +85,44 @@ def oscillator_response(acc_m_per_s2: npt.ArrayLike, fs_hz: float, f0_hz: Any, *
     return z * (2 * np.pi * f)[:, None] if response == "pseudo_velocity" else z
 
 
-def _groups(n_f0: int, n: int) -> list[slice]:
-    """Groups of oscillators, at most `BLOCK` samples held per group and at
-    least two groups per core when there are enough oscillators."""
-    workers = max(1, os.cpu_count() or 1)
-    step = max(1, min(BLOCK // max(n, 1), -(-n_f0 // (2 * workers))))
-    return [slice(k, min(n_f0, k + step)) for k in range(0, n_f0, step)]
+def _drive(acc_m_per_s2: npt.ArrayLike) -> np.ndarray:
+    a = np.ascontiguousarray(np.asarray(acc_m_per_s2, dtype=float).reshape(-1))
+    if a.size < 2:
+        raise ValueError("acc_m_per_s2 must be one signal of at least 2 samples [m/s^2]")
+    bad = np.flatnonzero(~np.isfinite(a))
+    if bad.size:
+        raise ValueError(f"acc_m_per_s2 must be finite: sample {bad[0]} is {a[bad[0]]}; remove or "
+                         "interpolate the bad samples")
+    return a
 
 
-def _each(groups: list[slice], work: Any) -> None:
-    """Run ``work(group)`` for every group, on a thread per core (the core
-    releases the GIL while it steps and counts)."""
-    workers = min(len(groups), max(1, os.cpu_count() or 1))
-    if workers <= 1:
-        for g in groups:
-            work(g)
-        return
-    from concurrent.futures import ThreadPoolExecutor
+def fds_ers(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.0,
+            b: float = 5.0, response: Response = "displacement",
+            residue: Literal["half", "discard", "full"] = "half", repeats: int = 1,
+            periodic: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """`fds` and `ers` from one pass over the signal: ``(fds, ers)``, each
+    of shape ``(n_f0,)``. With ``repeats > 1`` and ``periodic`` the ERS is
+    that of the steady response; otherwise of the pass from rest.
 
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        list(pool.map(work, groups))
+    The oscillators are stepped and counted in the Rust core in one pass,
+    eight at a time per core, without keeping their responses (the result
+    equals `oscillator_response` counted by `packfatigue.pseudo_damage`)."""
+    fs = positive(fs_hz, "fs_hz", "Hz")
+    qq, bb = _check(q, b, response)
+    f = _f0(f0_hz, fs)
+    a = _drive(acc_m_per_s2)
+    if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
+        raise ValueError(f"repeats must be a whole number >= 1; got {repeats!r}")
+    if residue not in ("half", "discard", "full"):
+        raise ValueError(f"residue must be 'half', 'discard' or 'full'; got {residue!r}")
+    from .. import _core
+
+    d, e = _core.fds_ers(a, fs, np.ascontiguousarray(f), 0.5 / qq, bb, residue, int(repeats),
+                         bool(periodic))
+    if response == "displacement":
+        w0 = 2 * np.pi * f
+        d, e = d / w0**bb, e / w0
+    return np.asarray(d), np.asarray(e)
 
 
 def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.0, b: float = 5.0,
@@ -131,51 +145,26 @@ def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.
         `packfatigue.pseudo_damage`).
     periodic : bool
         With ``repeats``: True (default) for a block that repeats
-        seamlessly (a synthesised drive, whole periods): it is stepped twice
-        and the second pass, the steady response to the repeated drive, is
-        counted. False for passes that each start from rest (a road driven
-        again): the one pass's response is counted ``repeats`` times.
+        seamlessly (a synthesised drive, whole periods): it is counted in
+        its periodic steady state (the state at the block's start is the
+        one it comes back to). False for passes that each start from rest
+        (a road driven again): the one pass's response is counted
+        ``repeats`` times.
 
     Returns
     -------
     ndarray, shape ``(n_f0,)``
         ``sum range**b`` of each oscillator's response [m^b or (m/s)^b].
     """
-    fs = positive(fs_hz, "fs_hz", "Hz")
-    _check(q, b, response)
-    f = _f0(f0_hz, fs)
-    a = np.asarray(acc_m_per_s2, dtype=float).reshape(-1)
-    if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
-        raise ValueError(f"repeats must be a whole number >= 1; got {repeats!r}")
-    n = a.size
-    twice = repeats > 1 and periodic
-    drive = np.concatenate([a, a]) if twice else a
-    out = np.empty(f.size)
-
-    def work(g: slice) -> None:
-        z = oscillator_response(drive, fs, f[g], q=q, response=response)
-        if twice:
-            z = np.ascontiguousarray(z[:, n:])
-        out[g] = np.atleast_1d(pseudo_damage(z, beta=b, residue=residue, repeats=int(repeats)))
-
-    _each(_groups(f.size, drive.size), work)
-    return out
+    return fds_ers(acc_m_per_s2, fs_hz, f0_hz=f0_hz, q=q, b=b, response=response,
+                   residue=residue, repeats=repeats, periodic=periodic)[0]
 
 
 def ers(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.0,
         response: Response = "displacement") -> np.ndarray:
     """The extreme response spectrum: each oscillator's largest absolute
-    response [m or m/s], shape ``(n_f0,)``."""
-    fs = positive(fs_hz, "fs_hz", "Hz")
-    f = _f0(f0_hz, fs)
-    a = np.asarray(acc_m_per_s2, dtype=float).reshape(-1)
-    out = np.empty(f.size)
-
-    def work(g: slice) -> None:
-        out[g] = np.abs(oscillator_response(a, fs, f[g], q=q, response=response)).max(axis=1)
-
-    _each(_groups(f.size, a.size), work)
-    return out
+    response [m or m/s] from rest, shape ``(n_f0,)``."""
+    return fds_ers(acc_m_per_s2, fs_hz, f0_hz=f0_hz, q=q, response=response)[1]
 
 
 def _moments(profile: PsdProfile, f0: float, q: float, response: str) -> tuple[float, float]:

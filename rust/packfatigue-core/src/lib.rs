@@ -29,6 +29,7 @@
 
 pub mod damage;
 pub mod error;
+pub mod fds;
 pub mod fe;
 pub mod lti;
 pub mod modal;

@@ -1,6 +1,6 @@
 //! `packfatigue._core`: the compiled part of packfatigue. This file only
 //! declares the module; each domain has its own file of thin wrappers
-//! (`rainflow`, `lti`, `structure`, `modal`, `simd`, `vehicle`) that only convert:
+//! (`rainflow`, `lti`, `structure`, `modal`, `simd`, `vehicle`, `fds`) that only convert:
 //! `convert` parses the allowed strings and views the arrays, `errors`
 //! holds the one error type (`?` everywhere) and `detach`, which releases
 //! the GIL and catches panics around every heavy call.
@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 
 mod convert;
 mod errors;
+mod fds;
 mod lti;
 mod modal;
 mod rainflow;
@@ -26,5 +27,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     modal::register(m)?;
     simd::register(m)?;
     vehicle::register(m)?;
+    fds::register(m)?;
     Ok(())
 }

@@ -205,6 +205,17 @@ impl Counter {
         self.gate = None;
     }
 
+    /// End of the signal without counting the residue: the residue stack
+    /// (for [`super::repeat_residue`]). The counter can not be pushed to
+    /// again.
+    pub fn into_residue<S: CycleSink>(mut self, sink: &mut S) -> Result<Stack, RainflowError> {
+        if let Some(e) = self.poisoned.take() {
+            return Err(e);
+        }
+        self.flush(sink);
+        Ok(self.stack)
+    }
+
     /// End of the signal: count the residue by `residue`. The counter can
     /// not be pushed to again.
     pub fn finish<S: CycleSink>(mut self, residue: Residue, sink: &mut S) -> Result<Stack, RainflowError> {

@@ -47,7 +47,7 @@ mod tests;
 mod turning;
 
 pub use counter::Counter;
-pub use repeats::{count_repeated, WeightedSink};
+pub use repeats::{count_repeated, repeat_residue, WeightedSink};
 pub use stack::Stack;
 
 use crate::error::RainflowError;

@@ -69,44 +69,11 @@ pub fn count_repeated<S: WeightedSink>(
         let mut internal = CycleList::default();
         c.push(x, &mut internal)?;
         c.flush(&mut internal);
-        let block = c.stack.clone();
-        let mut s = c.stack;
-        // Blocks 2..: internal + replay of the residue, until steady.
-        let mut done = 1u64;
-        let mut pending = Vec::new();
-        while done < repeats {
-            let before = s.values().to_vec();
-            let mut inc = CycleList::default();
-            s.replay(&block, &mut inc);
-            done += 1;
-            if s.values() == before {
-                // steady: this and every remaining repetition add `inc`
-                let rest = (repeats - done + 1) as f64;
-                pending.push((inc, rest));
-                // every remaining repetition is accounted for
-                break;
-            }
-            pending.push((inc, 1.0));
-        }
         internal.emit(&mut Weighted {
             inner: sink,
             weight: repeats as f64,
         });
-        for (inc, w) in &pending {
-            inc.emit(&mut Weighted {
-                inner: sink,
-                weight: *w,
-            });
-        }
-        count_residue(
-            &s,
-            residue,
-            &mut Weighted {
-                inner: sink,
-                weight: 1.0,
-            },
-        )?;
-        return Ok(());
+        return repeat_residue(&c.stack, repeats, residue, sink);
     }
     // With a gate: replay whole blocks until the full state repeats.
     let mut c = Counter::new(hysteresis)?;
@@ -137,6 +104,50 @@ pub fn count_repeated<S: WeightedSink>(
         },
     )?;
     Ok(())
+}
+
+/// The cycles a block adds, beyond its own closed cycles, when it is
+/// repeated `repeats` times end to end (no gate), and then the residue by
+/// `residue`. `block` is the residue the block leaves on an empty stack
+/// ([`Counter::into_residue`]). With the block's own closed cycles counted
+/// `repeats` times, this is [`count_repeated`]: the residue is replayed on
+/// the stack until the stack repeats itself, after which every repetition
+/// adds the same cycles.
+pub fn repeat_residue<S: WeightedSink>(
+    block: &Stack,
+    repeats: u64,
+    residue: Residue,
+    sink: &mut S,
+) -> Result<(), RainflowError> {
+    let mut s = block.clone();
+    let mut done = 1u64;
+    let mut pending = Vec::new();
+    while done < repeats {
+        let before = s.values().to_vec();
+        let mut inc = CycleList::default();
+        s.replay(block, &mut inc);
+        done += 1;
+        if s.values() == before {
+            // steady: this and every remaining repetition add `inc`
+            pending.push((inc, (repeats - done + 1) as f64));
+            break;
+        }
+        pending.push((inc, 1.0));
+    }
+    for (inc, w) in &pending {
+        inc.emit(&mut Weighted {
+            inner: sink,
+            weight: *w,
+        });
+    }
+    count_residue(
+        &s,
+        residue,
+        &mut Weighted {
+            inner: sink,
+            weight: 1.0,
+        },
+    )
 }
 
 /// A sink that accepts a weight per cycle (how many identical cycles it
