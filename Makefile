@@ -11,16 +11,34 @@ MATURIN := "maturin>=1.9,<2" "ziglang>=0.17,<0.18"
 # maturin runs zig as `python3 -m ziglang`: the python3 of $(PYTHON)'s folder
 PYTHON_BIN = $(shell $(PYTHON) -c 'import os, sys; print(os.path.dirname(sys.executable))')
 
-.PHONY: test lint rust-test install wheel sdist pytest stubtest bench docs
+# `make test` installs the wheel into this fresh venv and tests it there
+WHEEL_VENV := build/wheel-venv
+WHEEL_PY := $(CURDIR)/$(WHEEL_VENV)/bin/python
+# PATH without the folders that hold a Rust toolchain (cargo, rustc, rustup):
+# the wheel is installed and tested as a user without Rust gets it
+NO_RUST_PATH := $(shell printf '%s\n' "$$PATH" | tr ':' '\n' | while read -r d; do \
+	[ -n "$$d" ] && ! [ -e "$$d/cargo" ] && ! [ -e "$$d/rustc" ] && ! [ -e "$$d/rustup" ] && \
+	printf '%s\n' "$$d"; done | paste -sd: -)
 
-test: install lint rust-test pytest stubtest docs
+.PHONY: test lint lint-rust lint-python rust-test install wheel sdist test-wheel study-wheel \
+	pytest stubtest bench docs
 
+# CI: the Rust checks, then the wheel and the sdist built, then everything
+# else against the wheel installed in a fresh venv with no Rust on PATH
+test: lint-rust rust-test wheel sdist
+	env PATH="$(NO_RUST_PATH)" $(MAKE) --no-print-directory test-wheel
+
+# from source into $(PYTHON) (needs Rust): the README's first command
 install:
 	$(PYTHON) -m pip install --quiet ".[test,docs]"
 
-lint:
+lint: lint-rust lint-python
+
+lint-rust:
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
+
+lint-python:
 	$(PYTHON) -m ruff check python/packfatigue tests benches
 	$(PYTHON) -m mypy python/packfatigue
 
@@ -52,6 +70,25 @@ sdist:
 		python/packfatigue/data/default_study.toml; do \
 		[ -f "$$f" ] || { echo "the sdist lacks $$f"; exit 1; }; done && \
 		cargo metadata --offline --format-version 1 >/dev/null
+
+# run by `make test` with no Rust on PATH; everything uses the venv's python
+test-wheel:
+	@if command -v cargo >/dev/null; then echo "cargo is on PATH ($$(command -v cargo)): \
+	test-wheel must run without Rust (make test strips it)"; exit 1; fi
+	rm -rf $(WHEEL_VENV)
+	$(PYTHON) -m venv $(WHEEL_VENV)
+	$(WHEEL_PY) -m pip install --quiet "$$(ls $(WHEEL_DIR)/packfatigue-*.whl)[test,docs]"
+	$(WHEEL_PY) -c "import packfatigue, pathlib, sysconfig; \
+	site = pathlib.Path(sysconfig.get_path('platlib')).resolve(); \
+	assert pathlib.Path(packfatigue.__file__).resolve().is_relative_to(site), packfatigue.__file__"
+	$(MAKE) --no-print-directory lint-python study-wheel pytest stubtest docs PYTHON=$(WHEEL_PY) \
+		PACKFATIGUE_TEST_INSTALLED=1 \
+		PACKFATIGUE_DOCS_SOURCE="$$($(WHEEL_PY) -c 'import sysconfig; print(sysconfig.get_path("platlib"))')"
+
+# the default study, from the installed `packfatigue` command, in a temporary folder
+study-wheel:
+	out=$$(mktemp -d) && cd "$$out" && $(CURDIR)/$(WHEEL_VENV)/bin/packfatigue run --no-progress \
+		--out "$$out/study" && test -s "$$out/study/report.html" && rm -rf "$$out"
 
 pytest:
 	$(PYTHON) -m pytest -q

@@ -52,7 +52,9 @@ plugins:
       default_handler: python
       handlers:
         python:
-          paths: [python]
+          # the source tree; `make test` documents the installed wheel instead
+          # (PACKFATIGUE_DOCS_SOURCE = the wheel venv's site-packages)
+          paths: [!ENV [PACKFATIGUE_DOCS_SOURCE, python]]
           options:
             docstring_style: numpy
             show_source: false

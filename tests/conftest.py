@@ -6,6 +6,23 @@ os.environ.setdefault("PACKFATIGUE_PLOT_WORKERS", "0")
 
 from hypothesis import HealthCheck, settings  # noqa: E402
 
+if os.environ.get("PACKFATIGUE_TEST_INSTALLED"):
+    # `make test` runs the suite against the installed wheel: a file missing
+    # from the wheel must fail here, never be found in the source tree
+    import sysconfig
+    from pathlib import Path
+
+    import packfatigue._core
+
+    _site = Path(sysconfig.get_path("platlib")).resolve()
+    for _mod in (packfatigue, packfatigue._core):
+        _where = Path(_mod.__file__ or "").resolve()
+        if not _where.is_relative_to(_site):
+            raise RuntimeError(f"PACKFATIGUE_TEST_INSTALLED is set, but {_mod.__name__} is "
+                               f"imported from {_where}, not from the installed wheel in {_site}")
+    if not str(packfatigue._core.__file__).endswith(".abi3.so"):
+        raise RuntimeError(f"the installed extension is not the abi3 one: {packfatigue._core.__file__}")
+
 # "ci" draws the same examples on every run (a CI run can then only fail
 # for a change, never for the luck of the draw); "thorough" explores anew
 settings.register_profile(
