@@ -250,3 +250,14 @@ def test_the_loads_table_has_no_nan_for_a_study_that_runs(tmp_path):
     loads = r.tables["loads"]
     assert loads.select(pl.col("pseudo_damage").is_nan().any()).item() is False
     assert (loads["pseudo_damage"] > 0).all()
+
+
+@pytest.mark.parametrize("key, value, want", [
+    ("f0_max_hz", 450.0, "[tailoring] key 'f0_max_hz': 450 Hz is not below fs_hz / 2 = 400 Hz"),
+    ("f0_min_hz", 300.0, "[tailoring] key 'f0_min_hz': 300 Hz is not below f0_max_hz = 190 Hz"),
+])
+def test_oscillators_the_simulations_cannot_resolve_are_refused(tmp_path, no_simulation, key, value,
+                                                               want):
+    text = REDUCED_TOML + f"\n[tailoring]\n{key} = {value}\n"
+    msg, p = _refused(tmp_path, text)
+    assert f"{p}:{_line_of(text, key)}: {want}" in msg

@@ -122,7 +122,8 @@ def test_tables_have_the_expected_shape(reduced):
     s, r = reduced
     n_loads = 2 + 1 + 3  # two roads, the iso test, the three profiles of the sae test
     assert set(r.tables) == {"modes", "repetitions", "loads", "corners", "totals",
-                             "participation", "shaker_comparison"}
+                             "participation", "shaker_comparison",
+                             "fds", "tailored", "tailored_check", "spectral"}
     loads = r.tables["loads"]
     assert loads.height == n_loads * len(NODES)
     assert loads.columns == ["load", "kind", "test", "node", "rms_m_per_s2", "rms_g", "kurtosis_excess",
@@ -233,7 +234,8 @@ def test_same_config_and_seed_same_bytes(reduced, tmp_path):
     a = r.write(tmp_path / "a", report=False)
     b = r2.write(tmp_path / "b", report=False)
     names = sorted(p.name for p in (a / "tables").iterdir())
-    assert len(names) == 18  # 7 tables, the verdict and the road shares, CSV and Parquet
+    # 7 tables, the 4 of the spectra, the verdict and the road shares, CSV and Parquet
+    assert len(names) == 26
     for n in names:
         assert (a / "tables" / n).read_bytes() == (b / "tables" / n).read_bytes(), n
     # another seed changes the random loads
@@ -252,7 +254,7 @@ def test_report_names_every_table_and_plot(reduced, tmp_path):
         assert (out / "tables" / f"{name}.parquet").is_file()
         assert pl.read_parquet(out / "tables" / f"{name}.parquet").equals(r.tables[name])
     plots = report.plot_names(r)
-    assert len(plots) == 2 * 4 + 4
+    assert len(plots) == 2 * 4 + 4 + 2  # psd and rainflow per node, 4 more, fds and tailored
     for name in plots:
         png = (out / "plots" / name).read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n"
@@ -265,7 +267,8 @@ def test_report_names_every_table_and_plot(reduced, tmp_path):
     assert "f_max_hz = 60.0" in html  # the config
     info = json.loads((out / "run.json").read_text())
     assert info["seed"] == 7 and info["packfatigue"] == pf.__version__
-    assert set(info["timings_s"]) == {"check", "modes", "shaker", "vehicle", "damage", "report"}
+    assert set(info["timings_s"]) == {"check", "modes", "shaker", "vehicle", "damage", "spectra",
+                                      "report"}
     assert (out / "study.toml").read_text() == REDUCED_TOML
     assert (out / "summary.txt").read_text().startswith("packfatigue")
 

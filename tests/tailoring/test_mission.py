@@ -58,23 +58,96 @@ def test_independent_passes_are_one_signal_of_passes_from_rest():
     np.testing.assert_allclose(three, fds(np.tile(burst, 3), fs, f0_hz=f0), rtol=1e-6)
 
 
-def test_a_tailored_drive_reproduces_the_vehicle_damage(tmp_path):
-    res = pf.Study.default().run()
+@pytest.fixture(scope="module")
+def result():
+    return pf.Study.default().run()
+
+
+def test_the_mission_spectra_of_a_result(result):
+    res = result
     node = 41000101
     f0 = np.geomspace(5.0, 190.0, 24)
     mf = mission_fds(res, node, f0)
     tf = shaker_fds(res, node, f0)
     assert np.all(mf > 0) and np.all(tf > 0)
+    # the study's own fds table holds the same spectra (its f0 are [tailoring]'s)
+    t = res.tables["fds"].filter((pl.col("node") == node) & (pl.col("test") == "iso12405-1-like"))
+    np.testing.assert_allclose(t["f0_hz"], f0, rtol=1e-12)
+    np.testing.assert_allclose(t["mission_fds"], mf, rtol=1e-12)
+    np.testing.assert_allclose(t["test_fds"], tf, rtol=1e-12)
+    np.testing.assert_allclose(t["test_over_mission"], tf / mf, rtol=1e-12)
     eq = equivalent_psd(mf, f0, test_duration_s=21 * 3600.0)
+    assert np.all(eq.profile.psd > 0)
     # too severe in peak against the roads' largest responses: refused, saying so
     with pytest.raises(ValueError, match="more severe in peak than the roads"):
         equivalent_psd(mf, f0, test_duration_s=21 * 3600.0, mission_ers=mission_ers(res, node, f0))
-    # the tailored drive on the rigid table (the node sees the table), counted as the study counts
-    fs, block = res.fs_hz, 10.0
-    drive = pf.synthesize(eq.profile, duration_s=block, fs_hz=fs, rng=3) * G
-    d_tailored = pf.pseudo_damage(drive, beta=5.0, repeats=int(21 * 3600 / block))
-    tot = res.tables["totals"].filter((pl.col("shaker") == "iso12405-1-like") & (pl.col("node") == node))
-    vehicle, iso = tot["vehicle_pseudo_damage"][0], tot["shaker_pseudo_damage"][0]
-    tailored_ratio, iso_ratio = vehicle / d_tailored, vehicle / iso
-    assert 0.5 < tailored_ratio < 2.0, tailored_ratio          # 0.88 here
-    assert abs(np.log10(tailored_ratio)) < 0.2 * abs(np.log10(iso_ratio))  # ISO: 0.069
+
+
+def test_the_tailored_test_through_the_shaker_simulation_reproduces_the_vehicle(result):
+    # end to end in the study: the tailored drive synthesised, run on the
+    # first shaker test's fixture and counted at the nodes. One rigid-table
+    # test moves every node alike while the vehicle does not, so the test is
+    # tailored to the envelope of the nodes: the governing node is
+    # reproduced (0.75 here) and the others are over-tested, but every node
+    # is far closer to 1 than under the ISO drive (0.069 to 0.0135)
+    chk = result.tables["tailored_check"]
+    assert sorted(set(chk["duration_h"].to_list())) == [8.0, 21.0]
+    for row in chk.iter_rows(named=True):
+        t, ref = row["vehicle_over_tailored"], row["vehicle_over_reference"]
+        assert abs(np.log10(t)) < 0.5 * abs(np.log10(ref)), row
+        assert t <= 1.5, row  # the envelope: no node is left short by more than Miles' error
+    best = chk.filter(pl.col("duration_h") == 21.0)["vehicle_over_tailored"].max()
+    assert 0.5 < best < 2.0, best
+    # the vehicle column is the study's totals
+    tot = result.tables["totals"].filter(pl.col("shaker") == "iso12405-1-like").sort("node")
+    c21 = chk.filter(pl.col("duration_h") == 21.0).sort("node")
+    np.testing.assert_allclose(c21["vehicle_pseudo_damage"], tot["vehicle_pseudo_damage"], rtol=1e-12)
+    np.testing.assert_allclose(c21["vehicle_over_reference"],
+                               tot["vehicle_pseudo_damage"] / tot["shaker_pseudo_damage"], rtol=1e-12)
+
+
+def test_the_tailored_levels_scale_with_the_test_time(result):
+    # the same mission in 8 h instead of 21 h: every level times (21 / 8)^(2 / b)
+    t = result.tables["tailored"]
+    a = t.filter(pl.col("duration_h") == 21.0)["psd_g2_per_hz"].to_numpy()
+    b = t.filter(pl.col("duration_h") == 8.0)["psd_g2_per_hz"].to_numpy()
+    np.testing.assert_allclose(b / a, (21.0 / 8.0) ** (2 / 5.0), rtol=1e-12)
+    comp = t.filter(pl.col("duration_h") == 21.0)["compression"][0]
+    roads_s = sum(ld.duration_s * ld.repetitions for ld in result.loads if ld.kind == "road")
+    assert comp == pytest.approx(roads_s / (21 * 3600.0), rel=1e-12)
+
+
+def test_the_written_profiles_read_back(result, tmp_path):
+    out = result.write(tmp_path / "out", report=False)
+    t = result.tables["tailored"].filter(pl.col("duration_h") == 21.0)
+    p = pf.standards.load(out / "profiles" / "tailored-21h.csv")
+    np.testing.assert_allclose(p.freq_hz, t["f0_hz"], rtol=1e-15)
+    np.testing.assert_allclose(p.psd, t["psd_g2_per_hz"], rtol=1e-15)
+    assert p.unit == "g^2/Hz"
+
+
+def test_spectral_estimates_agree_on_gaussian_loads_and_flag_a_broken_one(result):
+    from packfatigue.study.loads import Load
+    from packfatigue.study.spectra import DISAGREE, spectral_table
+
+    sp = result.tables["spectral"]
+    g = sp.filter(pl.col("gaussian_drive"))
+    assert g.height == 4 * 4  # the ISO block and the three SAE blocks at four nodes
+    assert not g["disagree"].any()
+    r = g["spectral_over_rainflow"].to_numpy()
+    assert np.all((r > 1 / DISAGREE) & (r < DISAGREE)), r
+    # the rainflow column is the loads table's block damage
+    loads = result.tables["loads"]
+    assert set(sp["load"].to_list()) == set(loads["load"].to_list())
+    # a "Gaussian" shaker block that was clipped at 1.5 sigma: the estimate
+    # from its PSD overstates its damage, and it is flagged
+    rng = np.random.default_rng(2)
+    x = pf.synthesize(pf.PsdProfile([10.0, 200.0], [0.05, 0.05]), duration_s=10.0, fs_hz=2000.0,
+                      rng=rng) * G
+    s = 1.5 * np.std(x)
+    bad = Load(name="clipped", kind="shaker", acceleration_m_per_s2=np.clip(x, -s, s)[None, :],
+               fs_hz=2000.0, repetitions=1, nodes=(1,))
+    good = Load(name="gaussian", kind="shaker", acceleration_m_per_s2=x[None, :], fs_hz=2000.0,
+                repetitions=1, nodes=(1,))
+    t = spectral_table(pf.Study.default(), [good, bad])
+    assert t["disagree"].to_list() == [False, True], t

@@ -40,7 +40,7 @@ import numpy as np
 
 from .._validate import positive
 
-__all__ = ["spectral_damage", "spectral_moments", "METHODS"]
+__all__ = ["spectral_damage", "spectral_moments", "trapezoid", "METHODS"]
 
 METHODS = ("narrowband", "wirsching_light", "tovo_benasciutti", "dirlik", "zhao_baker")
 
@@ -62,13 +62,17 @@ def _grid(psd: Any) -> tuple[np.ndarray, np.ndarray]:
     return f, g
 
 
+def trapezoid(y: np.ndarray, x: np.ndarray) -> float:
+    """The trapezoid rule ``int y dx`` on the points ``x`` (scipy.integrate's
+    rule, without its import time)."""
+    return float(np.sum((y[1:] + y[:-1]) * np.diff(x)) / 2.0)
+
+
 def spectral_moments(psd: Any, orders: tuple[int, ...] = (0, 1, 2, 4)) -> dict[int, float]:
     """``m_i = int f^i G(f) df`` [unit^2 Hz^i] of a `PsdProfile` or a
     ``(freq_hz, psd)`` pair (trapezoids on the given, or a fine log, grid)."""
-    from scipy.integrate import trapezoid
-
     f, g = _grid(psd)
-    return {i: float(trapezoid(g * f**i, f)) for i in orders}
+    return {i: trapezoid(g * f**i, f) for i in orders}
 
 
 def spectral_damage(psd: Any, *, duration_s: float, beta: float = 5.0,

@@ -37,7 +37,7 @@ import numpy as np
 from ..fatigue.rainflow import TINY
 from ..units import G
 
-__all__ = ["MAX_RMS_G", "MAX_STROKE_M", "displacement_rms_m", "modes_problems",
+__all__ = ["MAX_RMS_G", "MAX_STROKE_M", "displacement_rms_m", "modes_problems", "tailoring_problems",
            "profile_problems", "measured_damage_problems"]
 
 #: The highest RMS acceleration a shaker profile may have [g] (see above).
@@ -74,6 +74,23 @@ def modes_problems(modes: dict[str, Any]) -> list[tuple[str, str]]:
         return [("damping_ratio", f"[modes] key 'damping_ratio': {z:g} is critical damping or "
                  "more (no mode would resonate); give the ratio of critical damping, below 1: "
                  "about 0.01 to 0.05 for bolted structures (0.01 = 1 %; not a percentage)")]
+    return []
+
+
+def tailoring_problems(tailoring: dict[str, Any], fs_hz: float) -> list[tuple[str, str]]:
+    """``[tailoring]``: the natural frequencies in order and below the
+    Nyquist frequency of the simulations (an oscillator above it cannot be
+    seen in the sampled responses)."""
+    lo, hi = tailoring.get("f0_min_hz"), tailoring.get("f0_max_hz")
+    if lo is None or hi is None:
+        return []
+    if lo >= hi:
+        return [("f0_min_hz", f"[tailoring] key 'f0_min_hz': {lo:g} Hz is not below f0_max_hz = "
+                 f"{hi:g} Hz; give f0_min_hz < f0_max_hz")]
+    if hi >= fs_hz / 2:
+        return [("f0_max_hz", f"[tailoring] key 'f0_max_hz': {hi:g} Hz is not below fs_hz / 2 = "
+                 f"{fs_hz / 2:g} Hz of the simulations; give f0_max_hz below {fs_hz / 2:g} Hz, or "
+                 "raise [simulation] fs_hz")]
     return []
 
 

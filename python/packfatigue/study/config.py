@@ -106,6 +106,15 @@ SECTIONS: dict[str, dict[str, Field]] = {
         "residue": Field("str", choices=("half", "discard", "full")),
         "unit": Field("str", choices=("m/s^2", "g")),
     },
+    "tailoring": {  # the damage spectra and the tailored test (study/spectra.py)
+        "q": Field("float", None, "-", 0.5, strict=True),
+        "f0_min_hz": Field("float", None, "Hz", 0.0, strict=True),
+        "f0_max_hz": Field("float", None, "Hz", 0.0, strict=True),
+        "n_f0": Field("int", minimum=2),
+        "test_duration_h": Field("float", None, "h", 0.0, strict=True),
+        "spectral_method": Field("str", choices=("narrowband", "wirsching_light", "tovo_benasciutti",
+                                                 "dirlik", "zhao_baker")),
+    },
     "report": {
         "top_modes": Field("int", minimum=1),
         "psd_resolution_hz": Field("float", None, "Hz", 0.0, strict=True),

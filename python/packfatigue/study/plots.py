@@ -1,6 +1,7 @@
 """The plots of a study report (PNG, matplotlib Agg on `Figure` objects, no
 pyplot state): PSDs and rainflow matrices per node, modal participation,
-damage per load, the roads and the shaker drive.
+damage per load, the roads and the shaker drive, the damage spectra and the
+tailored test.
 
 The numbers behind the plots (Welch PSDs, rainflow matrices for the target
 distance) are computed first, then drawn with few artists (one axes where
@@ -9,8 +10,8 @@ keeps the report to a few seconds. Accelerations are shown in g and PSDs in
 g^2/Hz (the units of test standards); the tables stay SI.
 
 >>> from packfatigue.study import plots
->>> sorted(plots.PLOTS)[:2]
-['damage.png', 'participation.png']
+>>> sorted(plots.PLOTS)[:3]
+['damage.png', 'fds.png', 'participation.png']
 """
 
 from __future__ import annotations
@@ -40,6 +41,9 @@ PLOTS: dict[str, str] = {
     "damage.png": "pseudo-damage per load and node for the target distance, log scale",
     "roads.png": "the road profiles (left and right track)",
     "shaker_drive.png": "the shaker drive and its PSD against the profile",
+    "fds.png": "fatigue damage spectra of the roads and of each shaker test at each node, and "
+               "their ratio",
+    "tailored.png": "the tailored test PSD per duration against the shaker profiles",
 }
 
 #: PSD plots show this many decades below the highest value of the node.
@@ -374,6 +378,63 @@ def _shaker_drive(res: PlotSource, path: Path) -> None:
     _save(fig, path)
 
 
+def _fds(res: PlotSource, path: Path) -> None:
+    t = res.tables["fds"]
+    nodes = list(dict.fromkeys(t["node"].to_list()))
+    tests = list(dict.fromkeys(t["test"].to_list()))
+    n = len(nodes)
+    fig = _figure(3.2 * n + 1.0, 5.6)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.1, top=0.88, wspace=0.3, hspace=0.35)
+    colors = _colors(len(tests))
+    for k, node in enumerate(nodes):
+        tn = t.filter(pl.col("node") == node)
+        ax, ax2 = fig.add_subplot(2, n, k + 1), fig.add_subplot(2, n, n + k + 1)
+        first = tn.filter(pl.col("test") == tests[0])
+        ax.loglog(first["f0_hz"], np.maximum(first["mission_fds"].to_numpy(), 1e-300), "k-",
+                  lw=1.6, label="roads, target distance")
+        for test, c in zip(tests, colors):
+            g = tn.filter(pl.col("test") == test)
+            ax.loglog(g["f0_hz"], np.maximum(g["test_fds"].to_numpy(), 1e-300), "--", color=c,
+                      lw=1.1, label=f"{test}, its duration")
+            ax2.loglog(g["f0_hz"], g["test_over_mission"], "o-", ms=2.5, color=c, lw=0.9, label=test)
+        ax2.axhline(1.0, color="k", lw=0.8)
+        for a in (ax, ax2):
+            _log_ticks(a)
+            a.grid(True, which="both", lw=0.3)
+            a.tick_params(labelsize=7)
+        _title(ax, f"node {node}", fontsize=9)
+        ax2.set_xlabel("natural frequency f0 [Hz]", fontsize=8)
+        if k == 0:
+            ax.set_ylabel("FDS [m^b]", fontsize=8)
+            ax2.set_ylabel("test / roads (below 1: short)", fontsize=8)
+            ax.legend(fontsize=6)
+    fig.suptitle("fatigue damage spectra: the roads against each shaker test", fontsize=10)
+    _save(fig, path)
+
+
+def _tailored_plot(res: PlotSource, path: Path) -> None:
+    t = res.tables["tailored"]
+    fig = _figure()
+    ax = fig.add_subplot()
+    hours = list(dict.fromkeys(t["duration_h"].to_list()))
+    for h, c in zip(hours, _colors(len(hours))):
+        g = t.filter(pl.col("duration_h") == h)
+        ax.loglog(g["f0_hz"], g["psd_g2_per_hz"], "-", color=c, lw=1.6, label=f"tailored, {h:g} h")
+    seen = set()
+    for ld in res.loads:
+        prof = ld.excitation.get("profile")
+        if prof is not None and ld.name not in seen:
+            seen.add(ld.name)
+            ax.loglog(prof.freq_hz, prof.psd, ":", lw=1.1, label=f"{ld.name} ({prof.name})")
+    _log_ticks(ax)
+    ax.grid(True, which="both", lw=0.3)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("PSD [g^2/Hz]")
+    _title(ax, "the tailored test against the shaker profiles (table input)", fontsize=10)
+    ax.legend(fontsize=7)
+    _save(fig, path)
+
+
 # ------------------------------------------------------------ the plan
 def plan(res: ResultLike, *, with_data: bool = True) -> list[tuple[str, str, Callable[[Path], None]]]:
     """(file name, caption, draw(path)) for every plot of ``res``; with
@@ -395,6 +456,10 @@ def plan(res: ResultLike, *, with_data: bool = True) -> list[tuple[str, str, Cal
     out.append(("damage.png", PLOTS["damage.png"], partial(_damage, light)))
     out.append(("roads.png", PLOTS["roads.png"], partial(_roads, light)))
     out.append(("shaker_drive.png", PLOTS["shaker_drive.png"], partial(_shaker_drive, light)))
+    if "fds" in res.tables and res.tables["fds"].height:
+        out.append(("fds.png", PLOTS["fds.png"], partial(_fds, light)))
+    if "tailored" in res.tables and res.tables["tailored"].height:
+        out.append(("tailored.png", PLOTS["tailored.png"], partial(_tailored_plot, light)))
     return out
 
 

@@ -280,6 +280,8 @@ def _prepare(study: StudyLike) -> Prepared:
                 f"block (simulated_s = {float(sh['simulated_s']):g} s): shorten simulated_s or "
                 "lengthen duration_per_axis_h"))
     problems += [where(("modes",), k) + m for k, m in checks.modes_problems(cfg["modes"])]
+    problems += [where(("tailoring",), k) + m
+                 for k, m in checks.tailoring_problems(cfg["tailoring"], fs)]
     try:
         output_stride(study, fs)
     except StudyConfigError as exc:

@@ -24,6 +24,7 @@ from .plots import PLOTS, drawing_order, plan, plot_names
 from .progress import Progress
 from .reference_study import NOTES, compare, is_comparable
 from .spec import ResultLike
+from .spectra import DISAGREE
 
 __all__ = ["write_report", "plot_names", "PLOTS"]
 
@@ -82,6 +83,16 @@ _TABLE_TEXT = {
     "totals": "Per node and shaker: all roads together against the shaker test.",
     "participation": "The most participating modes per load (RMS of the modal participation).",
     "shaker_comparison": "The shaker profiles compared with the first one, node by node.",
+    "fds": "Fatigue damage spectra [m^b] per node and natural frequency: the roads for the target "
+           "distance, each shaker test for its duration, and their ratio (below 1: the test "
+           "falls short of the roads there).",
+    "tailored": "The tailored test PSD per duration [g^2/Hz], its expected largest response over "
+                "the roads' largest, and the time compression (road time over test time).",
+    "tailored_check": "The tailored drive through the shaker simulation: vehicle over tailored "
+                      "test, beside vehicle over the first standard test (1 = reproduced).",
+    "spectral": "Per load and node, one block: rainflow pseudo-damage against the spectral "
+                "estimate from the block's periodogram; disagree: a Gaussian load off by more than "
+                "the factor DISAGREE.",
 }
 
 
@@ -119,6 +130,94 @@ def _verdict_html(res: ResultLike) -> str:
     return head + table + cav
 
 
+def _bands(f: np.ndarray, below: np.ndarray) -> str:
+    """The frequency ranges [Hz] where ``below`` holds, as text."""
+    out, k = [], 0
+    while k < f.size:
+        if below[k]:
+            e = k
+            while e + 1 < f.size and below[e + 1]:
+                e += 1
+            out.append(f"{f[k]:.3g} Hz" if e == k else f"{f[k]:.3g} to {f[e]:.3g} Hz")
+            k = e + 1
+        else:
+            k += 1
+    return ", ".join(out)
+
+
+def _spectra_html(res: ResultLike) -> str:
+    """The damage spectra, the tailored test and the spectral estimates."""
+    t = res.tables
+    if "fds" not in t or t["fds"].height == 0:
+        return ""
+    tl = res.study.config["tailoring"]
+    beta = float(res.study.config["damage"]["beta"])
+    items = []
+    for (node, test), g in t["fds"].group_by("node", "test", maintain_order=True):
+        f, r = g["f0_hz"].to_numpy(), g["test_over_mission"].to_numpy()
+        short = _bands(f, r < 1.0)
+        items.append(f"node {node}, {test}: the test's FDS is {np.min(r):.3g} to {np.max(r):.3g} "
+                     "times the roads'" + (f"; it falls short at {short}" if short else
+                                           "; it covers the roads at every natural frequency"))
+    parts = ['<h2 id="spectra">Damage spectra and the tailored test</h2>',
+             f"<p>Fatigue damage spectra (FDS): sum of range^b of oscillators of Q = {tl['q']:g} "
+             f"on each node's vertical acceleration, b = beta = {beta:g}, {int(tl['n_f0'])} natural "
+             f"frequencies from {tl['f0_min_hz']:g} to {tl['f0_max_hz']:g} Hz; the roads for the "
+             "target distance against each shaker test for its duration (plot fds.png, "
+             "table fds). They assume the pack's damage is that of single-degree-of-freedom "
+             "oscillators at each frequency with one Basquin exponent."
+             + (f" The spectra stop at {top:.3g} Hz, below the Nyquist frequency of the loads as "
+                f"kept ({res.loads[0].fs_hz:g} Hz, [simulation] output_step_s)."
+                if (top := float(t['fds']['f0_hz'].to_numpy().max())) < float(tl["f0_max_hz"]) * (1 - 1e-9)
+                else "") + "</p><ul>"
+             + "".join(f"<li>{html.escape(i)}</li>" for i in items) + "</ul>"]
+    chk = t.get("tailored_check")
+    tail = t.get("tailored")
+    if tail is not None and tail.height:
+        lis = []
+        for (h,), g in tail.group_by("duration_h", maintain_order=True):
+            ers = g["ers_test_over_roads"].to_numpy()
+            line = (f"{float(h):g} h: profiles/tailored-{float(h):g}h.csv, time compression "
+                    f"{float(g['compression'][0]):.3g}; its expected largest response is "
+                    f"{np.nanmin(ers):.3g} to {np.nanmax(ers):.3g} times the roads' largest"
+                    + (" (more severe in peak than the roads: a Gaussian test of compressed time "
+                       "peaks higher than the road blocks)" if np.nanmax(ers) > 1 else ""))
+            if chk is not None and chk.height:
+                c = chk.filter(pl.col("duration_h") == float(h))
+                line += "; through the shaker simulation, vehicle / test per node: " + ", ".join(
+                    f"{n}: {a:.3g} (the {rt} test: {b2:.3g})" for n, a, b2, rt in c.select(
+                        "node", "vehicle_over_tailored", "vehicle_over_reference",
+                        "reference_test").iter_rows())
+            lis.append(line)
+        parts.append("<p>The tailored test: the roads' FDS referred to the table through the "
+                     "first simulated shaker test (the pack's transmissibility at each natural "
+                     "frequency), the largest over the nodes, inverted for the test duration "
+                     "(Miles' narrow-band approximation; a linear pack between table and nodes). "
+                     "Drive synthesised from it and run on the first test's fixture:</p><ul>"
+                     + "".join(f"<li>{html.escape(x)}</li>" for x in lis) + "</ul>")
+    sp = t.get("spectral")
+    if sp is not None and sp.height:
+        g = sp.filter(pl.col("gaussian_drive"))
+        bad = g.filter(pl.col("disagree"))
+        method = html.escape(str(tl["spectral_method"]))
+        if g.height == 0:
+            msg = "no load has a Gaussian drive"
+        elif bad.height == 0:
+            r = g["spectral_over_rainflow"].to_numpy()
+            msg = (f"on every Gaussian load the {method} estimate is within a factor {DISAGREE:g} "
+                   f"of the rainflow count ({np.nanmin(r):.3g} to {np.nanmax(r):.3g} times)")
+        else:
+            msg = ("<b>the estimate and the rainflow count disagree</b> on Gaussian loads, which "
+                   "points to a problem (a drive that is not what its PSD says, a block too short "
+                   "for its lowest mode): " + ", ".join(
+                       f"{html.escape(a)} at {n} ({r:.3g} times)" for a, n, r in bad.select(
+                           "load", "node", "spectral_over_rainflow").iter_rows()))
+        parts.append(f"<p>Spectral fatigue estimates (table spectral, {method} on the periodogram "
+                     f"of each block): {msg}. The roads are not Gaussian (obstacles, a nonlinear "
+                     "vehicle): that is why the study counts in the time domain.</p>")
+    return "".join(parts)
+
+
 def write_report(res: ResultLike, out: Path) -> Path:
     """Write the plots to ``out/plots`` and ``out/report.html``.
 
@@ -147,8 +246,10 @@ def write_report(res: ResultLike, out: Path) -> Path:
                  f"<p class=\"meta\">study <b>{html.escape(str(cfg['name']))}</b> &middot; "
                  f"seed {res.study.seed} &middot; packfatigue {html.escape(__version__)} &middot; "
                  f"sample rate {res.fs_hz:g} Hz</p>")
+    spectra = _spectra_html(res)
     parts.append("<nav><a href=\"#conclusion\">conclusion</a><a href=\"#inputs\">inputs</a>"
-                 "<a href=\"#tables\">tables</a><a href=\"#plots\">plots</a>"
+                 + ("<a href=\"#spectra\">spectra</a>" if spectra else "")
+                 + "<a href=\"#tables\">tables</a><a href=\"#plots\">plots</a>"
                  "<a href=\"#config\">config</a><a href=\"#run\">run</a></nav>")
     parts.append('<h2 id="conclusion">Verdict</h2>' + _verdict_html(res))
     parts.append('<div class="concl"><ul>'
@@ -169,6 +270,7 @@ def write_report(res: ResultLike, out: Path) -> Path:
                      "for comparing, never for fitting. They differ because:</p><ul>"
                      + "".join(f"<li>{html.escape(n)}</li>" for n in NOTES) + "</ul>"
                      + _table_html("reference_comparison", side).split("</p>", 1)[1])
+    parts.append(spectra)
     # inputs
     d = cfg["damage"]
     st = cfg["structure"]

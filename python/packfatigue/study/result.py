@@ -6,8 +6,8 @@ written is refused before any work by `check_writable`).
 
 >>> import packfatigue as pf
 >>> res = pf.Study.default().run()
->>> sorted(res.tables)
-['corners', 'loads', 'modes', 'participation', 'repetitions', 'shaker_comparison', 'totals']
+>>> sorted(res.tables)[:6]
+['corners', 'fds', 'loads', 'modes', 'participation', 'repetitions']
 >>> sorted(res.ratios()) == sorted(pf.Study.default().nodes)
 True
 """
@@ -34,6 +34,7 @@ from .errors import StudyError
 from .loads import Load
 from .reference_study import compare, is_comparable
 from .spec import StudyLike
+from .spectra import tailored_profiles
 from .stages import StudyModes
 from .verdict import Verdict, build_verdict
 
@@ -214,6 +215,10 @@ class StudyResult:
             side = compare(self)
             side.write_csv(tdir / "reference_comparison.csv")
             side.write_parquet(tdir / "reference_comparison.parquet", statistics=False)
+        if "tailored" in self.tables and self.tables["tailored"].height:
+            (d / "profiles").mkdir()
+            for prof in tailored_profiles(self.tables["tailored"]):
+                prof.to_csv(d / "profiles" / f"{prof.name}.csv")
         (d / "study.toml").write_text(self.study.text if self.study.text else self.study.to_toml())
         if with_report:
             from . import report  # matplotlib only when a report is written

@@ -33,7 +33,7 @@ from .prepare import Prepared, output_stride, stage_rng
 from .spec import StudyLike
 from .usage import shaker_repetitions
 
-__all__ = ["StudyModes", "solve_modes", "drive_rng", "shaker_loads", "road_load", "road_tyre",
+__all__ = ["StudyModes", "solve_modes", "drive_rng", "shaker_loads", "simulated_shaker", "road_load", "road_tyre",
            "ENVELOPING_ROADS"]
 
 
@@ -104,12 +104,12 @@ def shaker_loads(study: StudyLike, prep: Prepared, modes: StudyModes, i: int, sh
     out = []
     for j, (profile, duration_s) in enumerate(zip(profiles, prep.shaker_durations_s[i])):
         name = sh["name"] if len(profiles) == 1 else f"{sh['name']}/{j + 1}"
-        out.append(_simulated_shaker(study, prep, modes, i, sh, profile, name, duration_s,
+        out.append(simulated_shaker(study, prep, modes, i, sh, profile, name, duration_s,
                                      drive_rng(study.seed, i, j, len(profiles))))
     return out
 
 
-def _simulated_shaker(study: StudyLike, prep: Prepared, modes: StudyModes, i: int, sh: dict[str, Any],
+def simulated_shaker(study: StudyLike, prep: Prepared, modes: StudyModes, i: int, sh: dict[str, Any],
                       profile: Any, name: str, duration_s: float, rng: np.random.Generator) -> Load:
     nodes = study.nodes
     fs = prep.fs_hz

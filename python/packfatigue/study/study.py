@@ -57,6 +57,7 @@ from .loads import Load
 from .prepare import prepare
 from .progress import Progress, Timer
 from .result import StudyResult
+from .spectra import spectra_tables
 from .stages import road_load, shaker_loads, solve_modes
 from .tables import build_tables
 from .verdict import caveats
@@ -199,6 +200,8 @@ class Study:
         loads = road_loads + loads
         with timer.stage("damage"):
             tables = build_tables(self, prep, modes, loads, bar)
+        with timer.stage("spectra"):
+            tables.update(spectra_tables(self, prep, modes, loads, tables))
         return StudyResult(study=self, tables=tables, loads=loads, timings=timer.timings,
                            fs_hz=prep.fs_hz, mode_sets=modes,
                            progress=bool(progress), caveats=caveats(self, prep, loads))

@@ -41,6 +41,7 @@ import numpy.typing as npt
 
 from .._validate import positive
 from ..excitation.psd import PsdProfile
+from ..fatigue.spectral import trapezoid
 from ..simulate.modal import simulate_modal
 
 __all__ = ["fds", "ers", "fds_ers", "fds_from_psd", "ers_from_psd", "oscillator_response", "Response"]
@@ -179,10 +180,8 @@ def _moments(profile: PsdProfile, f0: float, q: float, response: str) -> tuple[f
     h2 = 1.0 / ((w0**2 - w**2) ** 2 + (w0 * w / q) ** 2)
     if response == "pseudo_velocity":
         h2 = h2 * w0**2
-    from scipy.integrate import trapezoid  # numpy's is np.trapz before 2.0
-
     g = p.at(grid) * h2
-    return float(trapezoid(g, grid)), float(trapezoid(g * grid**2, grid))
+    return trapezoid(g, grid), trapezoid(g * grid**2, grid)
 
 
 def fds_from_psd(profile: PsdProfile, duration_s: float, *, f0_hz: Any, q: float = 10.0,
