@@ -1,5 +1,8 @@
-"""The installed version of packfatigue (the compiled core's when run from a
-source tree), for modules that write it into their outputs.
+"""The version of packfatigue, for modules that write it into their outputs:
+the compiled core's, which is the installed package's (maturin takes both
+from the workspace's Cargo.toml), also when run from a source tree. Read
+from the core rather than from the installed metadata: importlib.metadata
+alone costs 60 ms of every ``import packfatigue``.
 
 >>> from packfatigue._version import __version__
 >>> __version__.count(".") >= 1
@@ -8,14 +11,8 @@ True
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError
-from importlib.metadata import version as _installed
-
 from ._core import __version__ as _core_version
 
 __all__ = ["__version__"]
 
-try:
-    __version__: str = _installed("packfatigue")
-except PackageNotFoundError:  # running from a source tree
-    __version__ = _core_version
+__version__: str = _core_version

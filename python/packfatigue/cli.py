@@ -278,6 +278,34 @@ def _add_study_parsers(sub) -> None:
     i.set_defaults(func=_cmd_init)
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .sweep.command import run_command
+
+    return run_command(args)
+
+
+def _add_sweep_parser(sub) -> None:
+    # here, not in packfatigue.sweep: importing that package imports the
+    # study, polars and scipy, which `packfatigue --help` must not wait for
+    s = sub.add_parser(
+        "sweep",
+        help="run a study over parameter variants (grid, LHS, Morris, Sobol', seeds) on Dask",
+        description="Run the study of a sweep file over its parameter variants on Dask "
+        "distributed (a local cluster by default) and write the gathered table and report "
+        "(docs/sweep.md).",
+    )
+    s.add_argument("sweep", help="sweep file (.toml): study, method, samples, [[parameters]]")
+    s.add_argument("--out", default="packfatigue-sweep",
+                   help="output directory (default packfatigue-sweep); finished variants are kept "
+                   "there and not run again")
+    s.add_argument("--scheduler", default=None,
+                   help="address of an existing Dask scheduler (default: DASK_SCHEDULER_ADDRESS, "
+                   "else a local cluster sized to the machine)")
+    s.add_argument("--in-process", action="store_true", help="no Dask: one variant after the other")
+    s.add_argument("--no-progress", action="store_true", help="no progress bar")
+    s.set_defaults(func=_cmd_sweep)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog="packfatigue",
@@ -311,9 +339,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.set_defaults(func=_cmd_damage)
     _add_modes_parser(sub)
     _add_study_parsers(sub)
-    from .sweep.command import add_parser as add_sweep_parser
-
-    add_sweep_parser(sub)
+    _add_sweep_parser(sub)
     return p
 
 

@@ -21,14 +21,16 @@ no quantisation of the signal). The conventions are in ``docs/fatigue.md``:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import numpy.typing as npt
-import polars as pl
 
 from .. import _core
 from .._validate import as_signal, choice, number, whole
+
+if TYPE_CHECKING:  # imported where used: `import packfatigue` must not import polars
+    import polars as pl
 
 __all__ = [
     "rainflow",
@@ -46,15 +48,21 @@ MatrixKind = Literal["range-mean", "from-to"]
 RESIDUES = ("half", "discard", "full")
 MEASURES = ("range", "amplitude")
 MATRIX_KINDS = ("range-mean", "from-to")
-CYCLE_SCHEMA = {
-    "range": pl.Float64,
-    "mean": pl.Float64,
-    "count": pl.Float64,
-    "from": pl.Float64,
-    "to": pl.Float64,
-    "start": pl.Int64,
-    "end": pl.Int64,
-}
+
+
+def cycle_schema() -> dict[str, Any]:
+    """The cycle table's columns and their polars types."""
+    import polars as pl
+
+    return {
+        "range": pl.Float64,
+        "mean": pl.Float64,
+        "count": pl.Float64,
+        "from": pl.Float64,
+        "to": pl.Float64,
+        "start": pl.Int64,
+        "end": pl.Int64,
+    }
 
 
 #: The smallest normal float64.
@@ -140,6 +148,8 @@ def check_repeats(n: Any) -> int:
 
 def cycles_frame(arrays: tuple[np.ndarray, ...]) -> pl.DataFrame:
     """The cycle table from the core's (from, to, start, end, count) arrays."""
+    import polars as pl
+
     frm, to, start, end, count = arrays
     return pl.DataFrame(
         {
@@ -151,7 +161,7 @@ def cycles_frame(arrays: tuple[np.ndarray, ...]) -> pl.DataFrame:
             "start": start,
             "end": end,
         },
-        schema=CYCLE_SCHEMA,
+        schema=cycle_schema(),
     )
 
 
@@ -197,6 +207,8 @@ def rainflow(
     >>> c.group_by("range").agg(pl.col("count").sum()).sort("range").rows()
     [(3.0, 0.5), (4.0, 1.5), (6.0, 0.5), (8.0, 1.0), (9.0, 0.5)]
     """
+    import polars as pl
+
     h = check_hysteresis(hysteresis)
     a = as_signal(x)
     if a.ndim == 1:
@@ -209,7 +221,7 @@ def rainflow(
             raise ValueError(f"channel {c}: {exc}") from None
         frames.append(f.select(pl.lit(c, dtype=pl.Int64).alias("channel"), pl.all()))
     if not frames:
-        return pl.DataFrame(schema={"channel": pl.Int64, **CYCLE_SCHEMA})
+        return pl.DataFrame(schema={"channel": pl.Int64, **cycle_schema()})
     return pl.concat(frames)
 
 
@@ -329,6 +341,8 @@ class RainflowMatrix:
 
     def to_polars(self) -> pl.DataFrame:
         """The non-empty bins as a long table (bin bounds and count)."""
+        import polars as pl
+
         a, b = self.axes
         i, j = np.nonzero(self.counts)
         ea, eb = self.edges

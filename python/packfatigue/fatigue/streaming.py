@@ -14,11 +14,10 @@ True
 from __future__ import annotations
 
 import mmap
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
-import polars as pl
 
 from .. import _core
 from .._validate import as_signal, choice
@@ -35,6 +34,9 @@ from .rainflow import (
     cycles_frame,
     edges_from_bins,
 )
+
+if TYPE_CHECKING:  # imported where used: `import packfatigue` must not import polars
+    import polars as pl
 
 __all__ = ["RainflowCounter"]
 

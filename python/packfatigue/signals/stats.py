@@ -23,13 +23,15 @@ Definitions (population moments, no bias correction)::
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
-import polars as pl
 
 from .._validate import finite_signal, number
+
+if TYPE_CHECKING:  # imported where used: `import packfatigue` must not import polars
+    import polars as pl
 
 __all__ = [
     "rms",
@@ -318,6 +320,8 @@ def compare_psd(
     >>> [round(v, 2) for v in t["db"]]  # twice the power: +3.01 dB
     [3.01, 3.01]
     """
+    import polars as pl
+
     from ..excitation.psd import PsdProfile
 
     f = np.asarray(f_hz, dtype=np.float64)
