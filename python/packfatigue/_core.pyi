@@ -53,6 +53,22 @@ def fds_ers(
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 
 @_final_rf
+class FdsStream:
+    def __new__(
+        cls,
+        fs_hz: float,
+        f0_hz: npt.NDArray[np.float64],
+        zeta: float,
+        beta: float,
+        residue: str,
+        repeats: int,
+    ) -> FdsStream: ...
+    def push(self, a: npt.NDArray[np.float64]) -> None: ...
+    @property
+    def samples(self) -> int: ...
+    def finish(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+
+@_final_rf
 class RainflowCounter:
     def __new__(
         cls,

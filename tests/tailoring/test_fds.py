@@ -138,3 +138,37 @@ def test_a_periodic_drive_is_counted_in_its_steady_state():
     got = fds(blk, fs, f0_hz=f0, q=5.0, b=5.0, repeats=5, periodic=True)
     want = [pseudo_damage(np.ascontiguousarray(r), beta=5.0, repeats=5) for r in z]
     np.testing.assert_allclose(got, want, rtol=1e-10)
+
+
+def test_a_stream_in_chunks_equals_the_whole_signal():
+    from packfatigue.tailoring import FdsStream, fds_ers
+
+    fs = 2000.0
+    a = np.random.default_rng(4).normal(size=25001) * 3.0
+    f0 = np.geomspace(4.0, 900.0, 11)
+    for reps in (1, 7):
+        s = FdsStream(fs, f0_hz=f0, q=8.0, b=4.0, repeats=reps, response="pseudo_velocity")
+        for piece in np.array_split(a, [1, 2, 3000, 3001, 20000]):
+            s.push(piece)
+        assert s.samples == a.size
+        d, e = s.finish()
+        want_d, want_e = fds_ers(a, fs, f0_hz=f0, q=8.0, b=4.0, repeats=reps, periodic=False,
+                                 response="pseudo_velocity")
+        np.testing.assert_allclose(d, want_d, rtol=1e-12)
+        np.testing.assert_array_equal(e, want_e)
+        with pytest.raises(ValueError, match="already called"):
+            s.finish()
+        with pytest.raises(ValueError, match="finished"):
+            s.push(a[:10])
+    s = FdsStream(fs, f0_hz=f0)
+    s.push(a[:100])
+    bad = a[100:200].copy()
+    bad[7] = np.nan
+    with pytest.raises(ValueError, match="sample 107"):
+        s.push(bad)
+    s = FdsStream(fs, f0_hz=f0)
+    s.push(a[:1])
+    with pytest.raises(ValueError, match="at least 2 samples"):
+        s.finish()
+    with pytest.raises(ValueError, match="Nyquist"):
+        FdsStream(fs, f0_hz=[1500.0])

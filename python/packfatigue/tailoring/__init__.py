@@ -10,8 +10,8 @@ True
 
 from __future__ import annotations
 
-from .fds import ers, ers_from_psd, fds, fds_ers, fds_from_psd, oscillator_response
+from .fds import FdsStream, ers, ers_from_psd, fds, fds_ers, fds_from_psd, oscillator_response
 from .mission import EquivalentPsd, equivalent_psd, mission_ers, mission_fds, shaker_fds
 
-__all__ = ["fds", "ers", "fds_ers", "fds_from_psd", "ers_from_psd", "oscillator_response", "mission_fds",
+__all__ = ["fds", "ers", "fds_ers", "FdsStream", "fds_from_psd", "ers_from_psd", "oscillator_response", "mission_fds",
            "mission_ers", "shaker_fds", "equivalent_psd", "EquivalentPsd"]

@@ -44,7 +44,7 @@ from ..excitation.psd import PsdProfile
 from ..fatigue.spectral import trapezoid
 from ..simulate.modal import simulate_modal
 
-__all__ = ["fds", "ers", "fds_ers", "fds_from_psd", "ers_from_psd", "oscillator_response", "Response"]
+__all__ = ["fds", "ers", "fds_ers", "FdsStream", "fds_from_psd", "ers_from_psd", "oscillator_response", "Response"]
 
 Response = Literal["displacement", "pseudo_velocity"]
 
@@ -124,6 +124,60 @@ def fds_ers(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float =
         w0 = 2 * np.pi * f
         d, e = d / w0**bb, e / w0
     return np.asarray(d), np.asarray(e)
+
+
+class FdsStream:
+    """The FDS and ERS of a base acceleration [m/s^2] pushed in chunks (a
+    long record read piece by piece): the oscillators' states and rainflow
+    counters are kept between pushes, so the result equals `fds_ers` on the
+    whole signal (to rounding), in memory of the chunk only. The signal is
+    counted from rest, ``repeats`` times as passes that each start from
+    rest (a periodic block needs the whole block: use `fds_ers`).
+
+    >>> import numpy as np
+    >>> a = np.random.default_rng(1).normal(size=30000)
+    >>> s = FdsStream(2000.0, f0_hz=[20.0, 150.0])
+    >>> for k in range(0, a.size, 7000):
+    ...     s.push(a[k:k + 7000])
+    >>> d, e = s.finish()
+    >>> bool(np.allclose(d, fds(a, 2000.0, f0_hz=[20.0, 150.0]), rtol=1e-12))
+    True
+    """
+
+    def __init__(self, fs_hz: float, *, f0_hz: Any, q: float = 10.0, b: float = 5.0,
+                 response: Response = "displacement",
+                 residue: Literal["half", "discard", "full"] = "half", repeats: int = 1) -> None:
+        fs = positive(fs_hz, "fs_hz", "Hz")
+        qq, bb = _check(q, b, response)
+        self._f = _f0(f0_hz, fs)
+        if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
+            raise ValueError(f"repeats must be a whole number >= 1; got {repeats!r}")
+        if residue not in ("half", "discard", "full"):
+            raise ValueError(f"residue must be 'half', 'discard' or 'full'; got {residue!r}")
+        from .. import _core
+
+        self._b, self._response = bb, response
+        self._s = _core.FdsStream(fs, np.ascontiguousarray(self._f), 0.5 / qq, bb, residue,
+                                  int(repeats))
+
+    def push(self, acc_m_per_s2: npt.ArrayLike) -> None:
+        """Step and count the next chunk [m/s^2] (a NaN or infinite sample is
+        refused with its index from the first sample pushed)."""
+        a = np.ascontiguousarray(np.asarray(acc_m_per_s2, dtype=float).reshape(-1))
+        self._s.push(a)
+
+    @property
+    def samples(self) -> int:
+        """Samples pushed so far."""
+        return int(self._s.samples)
+
+    def finish(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(fds, ers)`` of everything pushed, as `fds_ers` gives them."""
+        d, e = self._s.finish()
+        if self._response == "displacement":
+            w0 = 2 * np.pi * self._f
+            d, e = d / w0**self._b, e / w0
+        return np.asarray(d), np.asarray(e)
 
 
 def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.0, b: float = 5.0,

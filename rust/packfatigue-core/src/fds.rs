@@ -144,14 +144,6 @@ impl Lanes {
     }
 }
 
-/// The state of the lanes and their largest absolute responses.
-struct Run<'a> {
-    c: &'a Lanes,
-    x1: [f64; LANES],
-    x2: [f64; LANES],
-    peak: [f64; LANES],
-}
-
 /// The responses of a chunk, one row per lane. The rows are padded by a
 /// cache line: rows 8 KiB apart would fall in one set of the L1 cache and
 /// evict each other on every sample (the stores go down the lanes).
@@ -171,17 +163,24 @@ fn advance(c: &Lanes, x1: &mut [f64; LANES], x2: &mut [f64; LANES], u0: f64, u1:
     *x2 = n2;
 }
 
+/// The state of the lanes and their largest absolute responses.
+#[derive(Clone, Copy)]
+struct State {
+    x1: [f64; LANES],
+    x2: [f64; LANES],
+    peak: [f64; LANES],
+}
+
 /// Step over `u[..m]` (with `u[m]` the sample after the chunk); the
 /// response before each step goes to `out[l][k]` when `out` is given.
 #[inline(always)]
-fn step_impl(r: &mut Run<'_>, u: &[f64], m: usize, out: Option<&mut Chunk>) {
-    let c = r.c;
-    let (mut x1, mut x2) = (r.x1, r.x2);
+fn step_impl(c: &Lanes, st: &mut State, u: &[f64], m: usize, out: Option<&mut Chunk>) {
+    let (mut x1, mut x2) = (st.x1, st.x2);
     let u = &u[..=m];
     match out {
         Some(out) => {
             assert!(m <= CH);
-            let mut pk = r.peak;
+            let mut pk = st.peak;
             for k in 0..m {
                 for l in 0..LANES {
                     out[l][k] = x1[l];
@@ -192,7 +191,7 @@ fn step_impl(r: &mut Run<'_>, u: &[f64], m: usize, out: Option<&mut Chunk>) {
                 }
                 advance(c, &mut x1, &mut x2, u[k], u[k + 1]);
             }
-            r.peak = pk;
+            st.peak = pk;
         }
         None => {
             for k in 0..m {
@@ -200,63 +199,24 @@ fn step_impl(r: &mut Run<'_>, u: &[f64], m: usize, out: Option<&mut Chunk>) {
             }
         }
     }
-    (r.x1, r.x2) = (x1, x2);
+    (st.x1, st.x2) = (x1, x2);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn step_avx2(r: &mut Run<'_>, u: &[f64], m: usize, out: Option<&mut Chunk>) {
-    step_impl(r, u, m, out)
+unsafe fn step_avx2(c: &Lanes, st: &mut State, u: &[f64], m: usize, out: Option<&mut Chunk>) {
+    step_impl(c, st, u, m, out)
 }
 
-fn step(simd: Simd, r: &mut Run<'_>, u: &[f64], m: usize, out: Option<&mut Chunk>) {
+fn step(simd: Simd, c: &Lanes, st: &mut State, u: &[f64], m: usize, out: Option<&mut Chunk>) {
     #[cfg(target_arch = "x86_64")]
     if simd.has_avx2() {
         // SAFETY: the AVX2 copy is chosen only when the CPU runs AVX2
         // (`Simd::chosen`); the body is the portable one, compiled for AVX2.
-        return unsafe { step_avx2(r, u, m, out) };
+        return unsafe { step_avx2(c, st, u, m, out) };
     }
     let _ = simd;
-    step_impl(r, u, m, out)
-}
-
-/// What a pass does with each chunk of responses (and its length).
-type ChunkFn<'f> = dyn FnMut(&Chunk, usize) -> Result<(), FdsError> + 'f;
-
-/// Run the whole drive through the lanes from the state in `r`, handing
-/// every chunk of responses to `each` (when given). The last step uses
-/// `next`, the sample after the drive.
-fn pass(
-    simd: Simd,
-    r: &mut Run<'_>,
-    a: &[f64],
-    next: f64,
-    buf: &mut Chunk,
-    mut each: Option<&mut ChunkFn<'_>>,
-) -> Result<(), FdsError> {
-    let n = a.len();
-    let mut tail = [0.0; CH + 1];
-    let mut s = 0;
-    while s < n {
-        let e = (s + CH).min(n);
-        let m = e - s;
-        let u: &[f64] = if e < n {
-            &a[s..=e]
-        } else {
-            tail[..m].copy_from_slice(&a[s..e]);
-            tail[m] = next;
-            &tail[..=m]
-        };
-        match each.as_mut() {
-            Some(f) => {
-                step(simd, r, u, m, Some(buf));
-                f(buf, m)?;
-            }
-            None => step(simd, r, u, m, None),
-        }
-        s = e;
-    }
-    Ok(())
+    step_impl(c, st, u, m, out)
 }
 
 /// `Phi^n` of a 2x2 `[p11, p12, p21, p22]` by repeated squaring.
@@ -280,22 +240,77 @@ fn power2(p: [f64; 4], mut n: u64) -> [f64; 4] {
     acc
 }
 
-/// One group of up to [`LANES`] oscillators: (FDS, ERS) of each.
-fn group(simd: Simd, a: &[f64], coef: &[[f64; 8]], opt: FdsOptions) -> Result<Vec<(f64, f64)>, FdsError> {
-    let lanes = Lanes::new(coef);
-    let k = coef.len();
-    let mut r = Run {
-        c: &lanes,
-        x1: [0.0; LANES],
-        x2: [0.0; LANES],
-        peak: [0.0; LANES],
-    };
-    let mut buf: Box<Chunk> = Box::new([[0.0; CH + 8]; LANES]);
-    let periodic = opt.periodic && opt.repeats > 1;
-    if periodic {
-        // the state after one block from rest, then the periodic one
-        pass(simd, &mut r, a, a[0], &mut buf, None)?;
-        for (l, c) in coef.iter().enumerate() {
+/// A group of up to [`LANES`] oscillators and their counters.
+struct Group {
+    coef: Vec<[f64; 8]>,
+    lanes: Lanes,
+    st: State,
+    counters: Vec<Counter>,
+    sinks: Vec<DamageSink>,
+    buf: Box<Chunk>,
+}
+
+impl Group {
+    fn new(coef: &[[f64; 8]], beta: f64) -> Result<Self, FdsError> {
+        let mut counters = Vec::with_capacity(coef.len());
+        let mut sinks = Vec::with_capacity(coef.len());
+        for _ in coef {
+            counters.push(Counter::new(0.0)?);
+            sinks.push(DamageSink::new(beta)?);
+        }
+        Ok(Group {
+            coef: coef.to_vec(),
+            lanes: Lanes::new(coef),
+            st: State {
+                x1: [0.0; LANES],
+                x2: [0.0; LANES],
+                peak: [0.0; LANES],
+            },
+            counters,
+            sinks,
+            buf: Box::new([[0.0; CH + 8]; LANES]),
+        })
+    }
+
+    /// Step through `seq` (every sample but the last is stepped from, the
+    /// last is the one after): the response before each step is counted
+    /// when `count`.
+    fn steps(&mut self, simd: Simd, seq: &[f64], count: bool) -> Result<(), FdsError> {
+        let n = seq.len().saturating_sub(1);
+        let mut s = 0;
+        while s < n {
+            let m = (n - s).min(CH);
+            let u = &seq[s..=s + m];
+            if count {
+                step(simd, &self.lanes, &mut self.st, u, m, Some(&mut self.buf));
+                for (l, (c, sink)) in self.counters.iter_mut().zip(&mut self.sinks).enumerate() {
+                    c.push(&self.buf[l][..m], sink)?;
+                }
+            } else {
+                step(simd, &self.lanes, &mut self.st, u, m, None);
+            }
+            s += m;
+        }
+        Ok(())
+    }
+
+    /// Count the present state, the response at the last sample (no step).
+    fn emit(&mut self) -> Result<(), FdsError> {
+        for (l, (c, sink)) in self.counters.iter_mut().zip(&mut self.sinks).enumerate() {
+            let v = self.st.x1[l];
+            c.push(&[v], sink)?;
+            self.st.peak[l] = self.st.peak[l].max(v.abs());
+        }
+        Ok(())
+    }
+
+    /// Start in the periodic steady state of the block `a` repeated end to
+    /// end: the state after one block from rest is `x_n`, and the steady
+    /// start `x0 = Phi^n x0 + x_n`.
+    fn steady(&mut self, simd: Simd, a: &[f64]) -> Result<(), FdsError> {
+        self.steps(simd, a, false)?;
+        self.steps(simd, &[a[a.len() - 1], a[0]], false)?;
+        for (l, c) in self.coef.iter().enumerate() {
             let p = power2([c[0], c[1], c[2], c[3]], a.len() as u64);
             let (m11, m12, m21, m22) = (1.0 - p[0], -p[1], -p[2], 1.0 - p[3]);
             let det = m11 * m22 - m12 * m21;
@@ -304,52 +319,47 @@ fn group(simd: Simd, a: &[f64], coef: &[[f64; 8]], opt: FdsOptions) -> Result<Ve
                     "a periodic drive needs damped oscillators (q finite); count it with periodic = false".into(),
                 ));
             }
-            let (y1, y2) = (r.x1[l], r.x2[l]);
-            r.x1[l] = (m22 * y1 - m12 * y2) / det;
-            r.x2[l] = (m11 * y2 - m21 * y1) / det;
+            let (y1, y2) = (self.st.x1[l], self.st.x2[l]);
+            self.st.x1[l] = (m22 * y1 - m12 * y2) / det;
+            self.st.x2[l] = (m11 * y2 - m21 * y1) / det;
         }
-        r.peak = [0.0; LANES];
+        Ok(())
     }
-    let mut counters = Vec::with_capacity(k);
-    let mut sinks = Vec::with_capacity(k);
-    for _ in 0..k {
-        counters.push(Counter::new(0.0)?);
-        sinks.push(DamageSink::new(opt.beta)?);
+
+    /// (FDS, ERS) of each oscillator, the block counted `repeats` times.
+    fn finish(self, beta: f64, residue: Residue, repeats: u64) -> Result<Vec<(f64, f64)>, FdsError> {
+        let mut out = Vec::with_capacity(self.coef.len());
+        for (l, (c, mut s)) in self.counters.into_iter().zip(self.sinks).enumerate() {
+            let block = c.into_residue(&mut s)?;
+            let mut rest = DamageSink::new(beta)?;
+            repeat_residue(&block, repeats, residue, &mut rest)?;
+            out.push((repeats as f64 * s.damage() + rest.damage(), self.st.peak[l]));
+        }
+        Ok(out)
     }
-    let next = if periodic { a[0] } else { a[a.len() - 1] };
-    {
-        let mut each = |buf: &Chunk, m: usize| -> Result<(), FdsError> {
-            for l in 0..k {
-                counters[l].push(&buf[l][..m], &mut sinks[l])?;
-            }
-            Ok(())
-        };
-        pass(simd, &mut r, a, next, &mut buf, Some(&mut each))?;
-    }
-    let mut out = Vec::with_capacity(k);
-    for (l, (c, mut s)) in counters.into_iter().zip(sinks).enumerate() {
-        let block = c.into_residue(&mut s)?;
-        let mut rest = DamageSink::new(opt.beta)?;
-        repeat_residue(&block, opt.repeats, opt.residue, &mut rest)?;
-        out.push((opt.repeats as f64 * s.damage() + rest.damage(), r.peak[l]));
-    }
-    Ok(out)
 }
 
-/// The FDS and ERS of the pseudo-velocity of oscillators of natural
-/// frequencies `f0_hz` and damping ratio `zeta` under the base acceleration
-/// `a` [m/s^2] sampled at `fs_hz`, each from rest (or in its periodic steady
-/// state, see [`FdsOptions::periodic`]).
-pub fn fds_ers(a: &[f64], fs_hz: f64, f0_hz: &[f64], zeta: f64, opt: FdsOptions) -> Result<Spectra, FdsError> {
+/// One group over the whole drive: (FDS, ERS) of each oscillator.
+fn group(simd: Simd, a: &[f64], coef: &[[f64; 8]], opt: FdsOptions) -> Result<Vec<(f64, f64)>, FdsError> {
+    let mut g = Group::new(coef, opt.beta)?;
+    if opt.periodic && opt.repeats > 1 {
+        // x_0 .. x_{n-1} of the steady state; the step after the last
+        // sample takes the block's first
+        g.steady(simd, a)?;
+        g.steps(simd, a, true)?;
+        g.steps(simd, &[a[a.len() - 1], a[0]], true)?;
+    } else {
+        g.steps(simd, a, true)?;
+        g.emit()?;
+    }
+    g.finish(opt.beta, opt.residue, opt.repeats)
+}
+
+/// Checks shared by [`fds_ers`] and [`FdsStream::new`]; the coefficients.
+fn setup(fs_hz: f64, f0_hz: &[f64], zeta: f64, opt: &FdsOptions) -> Result<Vec<[f64; 8]>, FdsError> {
     if !(fs_hz.is_finite() && fs_hz > 0.0) {
         return Err(FdsError::Input(format!(
             "fs_hz must be finite and > 0 [Hz]; got {fs_hz}"
-        )));
-    }
-    if a.len() < 2 {
-        return Err(FdsError::Input(format!(
-            "the drive needs at least 2 samples; got {}",
-            a.len()
         )));
     }
     if !(zeta.is_finite() && zeta > 0.0 && zeta < 1.0) {
@@ -373,28 +383,149 @@ pub fn fds_ers(a: &[f64], fs_hz: f64, f0_hz: &[f64], zeta: f64, opt: FdsOptions)
             fs_hz / 2.0
         )));
     }
-    if let Some(k) = first_non_finite(a) {
-        return Err(FdsError::Rainflow(RainflowError::NonFinite {
-            channel: None,
-            index: k as u64,
-            value: a[k],
-        }));
-    }
     let h = 1.0 / fs_hz;
-    let coef: Vec<[f64; 8]> = f0_hz
+    Ok(f0_hz
         .iter()
         .map(|&f| discretise(2.0 * std::f64::consts::PI * f, zeta, h))
-        .collect();
+        .collect())
+}
+
+fn non_finite(a: &[f64], offset: u64) -> Result<(), FdsError> {
+    match first_non_finite(a) {
+        Some(k) => Err(FdsError::Rainflow(RainflowError::NonFinite {
+            channel: None,
+            index: offset + k as u64,
+            value: a[k],
+        })),
+        None => Ok(()),
+    }
+}
+
+fn spectra(parts: Vec<Vec<(f64, f64)>>) -> Spectra {
+    let (fds, ers) = parts.into_iter().flatten().unzip();
+    Spectra {
+        fds_pseudo_velocity: fds,
+        ers_pseudo_velocity: ers,
+    }
+}
+
+/// The FDS and ERS of a drive pushed in chunks (a file read piece by
+/// piece), from rest, the drive counted `repeats` times as passes that each
+/// start from rest (`FdsOptions::periodic` is not available: the steady
+/// state of a periodic block needs the whole block first). Equal to
+/// [`fds_ers`] on the whole drive.
+pub struct FdsStream {
+    simd: Simd,
+    groups: Vec<Group>,
+    opt: FdsOptions,
+    held: Option<f64>,
+    n: u64,
+    failed: Option<FdsError>,
+}
+
+impl FdsStream {
+    /// A stream for oscillators at `f0_hz` [Hz] with damping ratio `zeta`
+    /// on a drive sampled at `fs_hz`.
+    pub fn new(fs_hz: f64, f0_hz: &[f64], zeta: f64, opt: FdsOptions) -> Result<Self, FdsError> {
+        if opt.periodic && opt.repeats > 1 {
+            return Err(FdsError::Input(
+                "a periodic drive needs the whole block: use fds_ers, or periodic = false".into(),
+            ));
+        }
+        let coef = setup(fs_hz, f0_hz, zeta, &opt)?;
+        let groups = coef
+            .chunks(LANES)
+            .map(|c| Group::new(c, opt.beta))
+            .collect::<Result<_, _>>()?;
+        Ok(FdsStream {
+            simd: Simd::chosen(),
+            groups,
+            opt,
+            held: None,
+            n: 0,
+            failed: None,
+        })
+    }
+
+    /// Samples pushed so far.
+    pub fn samples(&self) -> u64 {
+        self.n
+    }
+
+    /// Step and count the next chunk of the drive [m/s^2]. A NaN or
+    /// infinite sample is refused with its index (from the first sample
+    /// pushed), and the stream is unusable afterwards.
+    pub fn push(&mut self, a: &[f64]) -> Result<(), FdsError> {
+        if let Some(e) = &self.failed {
+            return Err(e.clone());
+        }
+        if a.is_empty() {
+            return Ok(());
+        }
+        let r = self.push_inner(a);
+        if let Err(e) = &r {
+            self.failed = Some(e.clone());
+        }
+        r
+    }
+
+    fn push_inner(&mut self, a: &[f64]) -> Result<(), FdsError> {
+        non_finite(a, self.n)?;
+        let (simd, held) = (self.simd, self.held);
+        self.groups.par_iter_mut().try_for_each(|g| -> Result<(), FdsError> {
+            if let Some(h) = held {
+                g.steps(simd, &[h, a[0]], true)?;
+            }
+            g.steps(simd, a, true)
+        })?;
+        self.held = Some(a[a.len() - 1]);
+        self.n += a.len() as u64;
+        Ok(())
+    }
+
+    /// The spectra of everything pushed (at least 2 samples).
+    pub fn finish(mut self) -> Result<Spectra, FdsError> {
+        if let Some(e) = self.failed.take() {
+            return Err(e);
+        }
+        if self.n < 2 {
+            return Err(FdsError::Input(format!(
+                "the drive needs at least 2 samples; got {}",
+                self.n
+            )));
+        }
+        let opt = self.opt;
+        let parts = self
+            .groups
+            .into_par_iter()
+            .map(|mut g| {
+                g.emit()?;
+                g.finish(opt.beta, opt.residue, opt.repeats)
+            })
+            .collect::<Result<Vec<_>, FdsError>>()?;
+        Ok(spectra(parts))
+    }
+}
+
+/// The FDS and ERS of the pseudo-velocity of oscillators of natural
+/// frequencies `f0_hz` and damping ratio `zeta` under the base acceleration
+/// `a` [m/s^2] sampled at `fs_hz`, each from rest (or in its periodic steady
+/// state, see [`FdsOptions::periodic`]).
+pub fn fds_ers(a: &[f64], fs_hz: f64, f0_hz: &[f64], zeta: f64, opt: FdsOptions) -> Result<Spectra, FdsError> {
+    let coef = setup(fs_hz, f0_hz, zeta, &opt)?;
+    if a.len() < 2 {
+        return Err(FdsError::Input(format!(
+            "the drive needs at least 2 samples; got {}",
+            a.len()
+        )));
+    }
+    non_finite(a, 0)?;
     let simd = Simd::chosen();
     let parts: Vec<Vec<(f64, f64)>> = coef
         .par_chunks(LANES)
         .map(|c| group(simd, a, c, opt))
         .collect::<Result<_, _>>()?;
-    let (fds, ers) = parts.into_iter().flatten().unzip();
-    Ok(Spectra {
-        fds_pseudo_velocity: fds,
-        ers_pseudo_velocity: ers,
-    })
+    Ok(spectra(parts))
 }
 
 #[cfg(test)]
@@ -503,6 +634,37 @@ mod tests {
             let got = s.fds_pseudo_velocity[j];
             assert!((got / d - 1.0).abs() < 1e-9, "f0 {f}: {got} vs {d}");
         }
+    }
+
+    #[test]
+    fn a_stream_in_chunks_equals_the_whole_drive() {
+        let a = drive(7777);
+        let f0 = [4.0, 33.0, 90.0, 150.0, 222.0, 301.0, 370.0, 410.0, 455.0];
+        for repeats in [1, 3] {
+            let whole = fds_ers(&a, 1000.0, &f0, 0.05, opts(repeats, false)).unwrap();
+            let mut st = FdsStream::new(1000.0, &f0, 0.05, opts(repeats, false)).unwrap();
+            // chunks of 1, 2, 1500 and the rest, across the 1024-sample chunks
+            for piece in [&a[..1], &a[1..3], &a[3..1503], &a[1503..]] {
+                st.push(piece).unwrap();
+            }
+            assert_eq!(st.samples(), a.len() as u64);
+            let got = st.finish().unwrap();
+            for (j, f) in f0.iter().enumerate() {
+                let (x, y) = (got.fds_pseudo_velocity[j], whole.fds_pseudo_velocity[j]);
+                assert!((x / y - 1.0).abs() < 1e-12, "f0 {f}: {x} vs {y}");
+                assert_eq!(got.ers_pseudo_velocity[j], whole.ers_pseudo_velocity[j]);
+            }
+        }
+        let mut st = FdsStream::new(1000.0, &f0, 0.05, opts(1, false)).unwrap();
+        st.push(&a[..10]).unwrap();
+        let mut bad = a[10..20].to_vec();
+        bad[4] = f64::INFINITY;
+        match st.push(&bad) {
+            Err(FdsError::Rainflow(RainflowError::NonFinite { index, .. })) => assert_eq!(index, 14),
+            other => panic!("{other:?}"),
+        }
+        assert!(st.push(&a[20..30]).is_err());
+        assert!(FdsStream::new(1000.0, &f0, 0.05, opts(2, true)).is_err());
     }
 
     #[test]
