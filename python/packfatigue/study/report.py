@@ -193,7 +193,7 @@ def _spectra_html(res: ResultLike) -> str:
                      "first simulated shaker test (the pack's transmissibility at each natural "
                      "frequency), the largest over the nodes, inverted for the test duration "
                      "(Miles' narrow-band approximation; a linear pack between table and nodes). "
-                     "Drive synthesised from it and run on the first test's fixture:</p><ul>"
+                     "Drive synthesised from it and run on that test's fixture:</p><ul>"
                      + "".join(f"<li>{html.escape(x)}</li>" for x in lis) + "</ul>")
     sp = t.get("spectral")
     if sp is not None and sp.height:

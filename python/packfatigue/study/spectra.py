@@ -16,9 +16,9 @@ Tables (polars, written with the others):
   ``[tailoring] test_duration_h``), its expected largest response over the
   roads' largest, and the time compression.
 * ``tailored_check``: the tailored drive synthesised, run through the shaker
-  simulation of the first shaker test (its fixture and attachment points)
-  and counted at the nodes as the study counts: vehicle over tailored test,
-  beside vehicle over the first standard test.
+  simulation of the first simulated shaker test (its fixture and attachment
+  points) and counted at the nodes as the study counts: vehicle over
+  tailored test, beside vehicle over that standard test.
 * ``spectral``: per load and node, the block's rainflow damage, the spectral
   estimate from the periodogram of the same response, their ratio and a flag
   where a Gaussian load's two disagree by more than `DISAGREE`.
@@ -159,18 +159,21 @@ def _tailored(study: StudyLike, keep: dict[str, np.ndarray], f0: np.ndarray, q: 
     return out
 
 
-def _check(study: StudyLike, prep: Prepared, modes: StudyModes, loads: list[Load],
+def _check(study: StudyLike, prep: Prepared, modes: StudyModes, ref: str,
            tailored: list[tuple[float, Any]], tables: dict[str, pl.DataFrame]
            ) -> pl.DataFrame:
-    """The tailored drives through the first shaker test's simulation."""
+    """The tailored drives through the simulation of shaker test ``ref``
+    (its fixture and attachment points)."""
     rows: list[dict[str, Any]] = []
-    sh = study.config["shakers"][0]
-    if "measured" in sh or not tailored:
+    if not tailored:
         return pl.DataFrame(rows, schema=_CHECK_SCHEMA)
+    # the shaker test the roads were referred to the table through
+    i = next(k for k, sh in enumerate(study.config["shakers"]) if sh["name"] == ref)
+    sh = study.config["shakers"][i]
     tot = tables["totals"].filter(pl.col("shaker") == sh["name"])
     for k, (h, eq) in enumerate(tailored):
         rng = np.random.default_rng(np.random.SeedSequence([study.seed, 7, k]))
-        ld = simulated_shaker(study, prep, modes, 0, sh, eq.profile, eq.profile.name, h * 3600.0, rng)
+        ld = simulated_shaker(study, prep, modes, i, sh, eq.profile, eq.profile.name, h * 3600.0, rng)
         d = load_damage(study, ld, int(ld.repetitions))
         for j, node in enumerate(study.nodes):
             row = tot.filter(pl.col("node") == int(node))
@@ -266,7 +269,8 @@ def spectra_tables(study: StudyLike, prep: Prepared, modes: StudyModes, loads: l
     out["tailored"] = pl.DataFrame(rows, schema={
         "duration_h": pl.Float64, "f0_hz": pl.Float64, "psd_g2_per_hz": pl.Float64,
         "ers_test_over_roads": pl.Float64, "compression": pl.Float64})
-    out["tailored_check"] = _check(study, prep, modes, loads, tailored, tables)
+    ref = str(keep["ref_name"][0]) if "ref_name" in keep else ""
+    out["tailored_check"] = _check(study, prep, modes, ref, tailored, tables)
     out["spectral"] = spectral_table(study, loads)
     return out
 
