@@ -2,16 +2,30 @@
 //! free set through the rigid links and the single-point constraints.
 
 use faer::sparse::{SparseColMat, Triplet};
+use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3};
 
 use super::element::{beam_frame, beam_local, check_beam, finite, to_global};
 use super::error::FeError;
-use super::rigid::{admissible_rigid_dim, resolve_rigids};
+use super::rigid::{admissible_rigid_dim, resolve_rigids, rigid_arm};
 use super::{diagonal, Assembled, ModelInput};
 
 /// Element contributions in the full DOF numbering.
 pub(super) struct FullTriplets {
     pub(super) k: Vec<(usize, usize, f64)>,
     pub(super) m: Vec<(usize, usize, f64)>,
+}
+
+/// The nonzero entries of an element matrix on the full DOFs `dofs`, row
+/// by row.
+fn push_nonzero<const N: usize>(trip: &mut Vec<(usize, usize, f64)>, dofs: &[usize; N], mat: &SMatrix<f64, N, N>) {
+    for (i, &di) in dofs.iter().enumerate() {
+        for (j, &dj) in dofs.iter().enumerate() {
+            let v = mat[(i, j)];
+            if v != 0.0 {
+                trip.push((di, dj, v));
+            }
+        }
+    }
 }
 
 pub(super) fn element_triplets(inp: &ModelInput) -> Result<FullTriplets, FeError> {
@@ -26,22 +40,11 @@ pub(super) fn element_triplets(inp: &ModelInput) -> Result<FullTriplets, FeError
             });
         }
         check_beam(bm)?;
-        let (lam, l) = beam_frame(bm, inp.xyz[bm.a], inp.xyz[bm.b], inp.node_ids[bm.b])?;
+        let (rot, l) = beam_frame(bm, inp.xyz[bm.a], inp.xyz[bm.b], inp.node_ids[bm.b])?;
         let (kl, ml) = beam_local(bm, l, inp.lumped);
-        let kg = to_global(&kl, &lam);
-        let mg = to_global(&ml, &lam);
-        let dof = |i: usize| if i < 6 { 6 * bm.a + i } else { 6 * bm.b + i - 6 };
-        for i in 0..12 {
-            for j in 0..12 {
-                let (kv, mv) = (kg[i * 12 + j], mg[i * 12 + j]);
-                if kv != 0.0 {
-                    k.push((dof(i), dof(j), kv));
-                }
-                if mv != 0.0 {
-                    m.push((dof(i), dof(j), mv));
-                }
-            }
-        }
+        let dofs: [usize; 12] = std::array::from_fn(|i| if i < 6 { 6 * bm.a + i } else { 6 * bm.b + i - 6 });
+        push_nonzero(&mut k, &dofs, &to_global(&kl, &rot));
+        push_nonzero(&mut m, &dofs, &to_global(&ml, &rot));
     }
     for (idx, ms) in inp.masses.iter().enumerate() {
         if ms.node >= n {
@@ -60,46 +63,23 @@ pub(super) fn element_triplets(inp: &ModelInput) -> Result<FullTriplets, FeError
                 value: ms.mass,
             });
         }
+        let inertia = Matrix3::from_row_slice(&ms.inertia);
         for c in 0..3 {
-            if ms.inertia[4 * c] < 0.0 {
+            if inertia[(c, c)] < 0.0 {
                 return Err(FeError::Negative {
                     what: format!("the inertia I{}{} of the mass at node {id}", c + 1, c + 1),
-                    value: ms.inertia[4 * c],
+                    value: inertia[(c, c)],
                 });
             }
         }
-        // M_node = R^T diag(m I, J) R with u_cg = u + theta x r = u - S(r) theta
-        let r = ms.offset;
-        let s = [[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]];
-        let mut rr = [[0.0; 6]; 6];
-        for (i, row) in rr.iter_mut().enumerate() {
-            row[i] = 1.0;
-        }
-        for i in 0..3 {
-            for j in 0..3 {
-                rr[i][3 + j] = -s[i][j];
-            }
-        }
-        let mut mc = [[0.0; 6]; 6];
-        for i in 0..3 {
-            mc[i][i] = ms.mass;
-            for j in 0..3 {
-                mc[3 + i][3 + j] = 0.5 * (ms.inertia[3 * i + j] + ms.inertia[3 * j + i]);
-            }
-        }
-        for i in 0..6 {
-            for j in 0..6 {
-                let mut v = 0.0;
-                for p in 0..6 {
-                    for q in 0..6 {
-                        v += rr[p][i] * mc[p][q] * rr[q][j];
-                    }
-                }
-                if v != 0.0 {
-                    m.push((6 * ms.node + i, 6 * ms.node + j, v));
-                }
-            }
-        }
+        // M_node = R^T diag(m I, J) R, u_cg = R u the motion of the centre of gravity
+        let arm = rigid_arm(Vector3::from(ms.offset));
+        let mut mc = Matrix6::zeros();
+        mc.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(ms.mass);
+        mc.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&((inertia + inertia.transpose()) * 0.5));
+        let dofs: [usize; 6] = std::array::from_fn(|c| 6 * ms.node + c);
+        push_nonzero(&mut m, &dofs, &(arm.transpose() * mc * arm));
     }
     for (node, mm) in &inp.mass_matrices {
         if *node >= n {
@@ -110,21 +90,18 @@ pub(super) fn element_triplets(inp: &ModelInput) -> Result<FullTriplets, FeError
         }
         let id = inp.node_ids[*node];
         finite(|| format!("the mass matrix at node {id}"), mm)?;
+        let mm = Matrix6::from_row_slice(mm);
         for i in 0..6 {
-            if mm[7 * i] < 0.0 {
+            if mm[(i, i)] < 0.0 {
                 return Err(FeError::Negative {
                     what: format!("the diagonal term {} of the mass matrix at node {id}", i + 1),
-                    value: mm[7 * i],
+                    value: mm[(i, i)],
                 });
             }
-            for j in 0..6 {
-                // symmetric by construction: the mean of the two triangles
-                let v = 0.5 * (mm[6 * i + j] + mm[6 * j + i]);
-                if v != 0.0 {
-                    m.push((6 * node + i, 6 * node + j, v));
-                }
-            }
         }
+        // symmetric by construction: the mean of the two triangles
+        let dofs: [usize; 6] = std::array::from_fn(|c| 6 * node + c);
+        push_nonzero(&mut m, &dofs, &((mm + mm.transpose()) * 0.5));
     }
     for sp in &inp.springs {
         if sp.a >= n || sp.b.is_some_and(|b| b >= n) {

@@ -2,8 +2,13 @@
 //! Timoshenko), its frame, the rotation to global axes, and the checks of
 //! its properties.
 
+use nalgebra::{Matrix2, Matrix4, Rotation3, SMatrix, Vector3};
+
 use super::error::FeError;
 use super::Beam;
+
+/// A 12 x 12 beam matrix: the 6 DOFs of end a, then the 6 of end b.
+pub type Mat12 = SMatrix<f64, 12, 12>;
 
 pub(super) fn finite(what: impl FnOnce() -> String, vals: &[f64]) -> Result<(), FeError> {
     if vals.iter().all(|v| v.is_finite()) {
@@ -13,42 +18,30 @@ pub(super) fn finite(what: impl FnOnce() -> String, vals: &[f64]) -> Result<(), 
     }
 }
 
-pub(super) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-pub(super) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-pub(super) fn norm(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-}
-pub(super) fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
+/// `mat[idx[a], idx[b]] += block[a, b]`: a block on the DOFs `idx`.
+fn scatter<const N: usize>(mat: &mut Mat12, idx: [usize; N], block: &SMatrix<f64, N, N>) {
+    for (a, &i) in idx.iter().enumerate() {
+        for (b, &j) in idx.iter().enumerate() {
+            mat[(i, j)] += block[(a, b)];
+        }
+    }
 }
 
-/// Local 12 x 12 stiffness and mass of a beam (row-major) and its direction
-/// cosines (rows: local x, y, z in global axes).
-pub fn beam_local(bm: &Beam, length: f64, lumped: bool) -> ([f64; 144], [f64; 144]) {
+/// The 2 x 2 pattern `[[p, q], [q, p]]` of an axial or torsional pair.
+fn pair(p: f64, q: f64) -> Matrix2<f64> {
+    Matrix2::new(p, q, q, p)
+}
+
+/// Local 12 x 12 stiffness and mass of a beam of length `length` [m].
+pub fn beam_local(bm: &Beam, length: f64, lumped: bool) -> (Mat12, Mat12) {
     let l = length;
-    let mut k = [0.0; 144];
-    let mut m = [0.0; 144];
-    let put = |mat: &mut [f64; 144], idx: &[usize], sub: &[f64]| {
-        let n = idx.len();
-        for (a, &i) in idx.iter().enumerate() {
-            for (b, &j) in idx.iter().enumerate() {
-                mat[i * 12 + j] += sub[a * n + b];
-            }
-        }
-    };
-    // axial and torsion
+    let mut k = Mat12::zeros();
+    let mut m = Mat12::zeros();
+    // axial (u) and torsion (rx)
     let ka = bm.e * bm.area / l;
-    put(&mut k, &[0, 6], &[ka, -ka, -ka, ka]);
+    scatter(&mut k, [0, 6], &pair(ka, -ka));
     let kt = bm.g * bm.j / l;
-    put(&mut k, &[3, 9], &[kt, -kt, -kt, kt]);
+    scatter(&mut k, [3, 9], &pair(kt, -kt));
     // bending: plane x-y (v, rz) uses Iz and shear area y; plane x-z (w, ry) uses Iy
     let phi = |i: f64, a_s: f64| {
         if a_s > 0.0 {
@@ -63,29 +56,20 @@ pub fn beam_local(bm: &Beam, length: f64, lumped: bool) -> ([f64; 144], [f64; 14
     {
         let f = phi(i, a_s);
         let c = bm.e * i / ((1.0 + f) * l * l * l);
+        // the rotation of plane x-z (ry) turns the other way: dw/dx = -ry
         let s = if plane == 0 { 1.0 } else { -1.0 };
-        let idx: [usize; 4] = if plane == 0 { [1, 5, 7, 11] } else { [2, 4, 8, 10] };
+        let idx = if plane == 0 { [1, 5, 7, 11] } else { [2, 4, 8, 10] };
         let l2 = l * l;
-        let kb = [
-            12.0,
-            s * 6.0 * l,
-            -12.0,
-            s * 6.0 * l,
-            s * 6.0 * l,
-            (4.0 + f) * l2,
-            -s * 6.0 * l,
-            (2.0 - f) * l2,
-            -12.0,
-            -s * 6.0 * l,
-            12.0,
-            -s * 6.0 * l,
-            s * 6.0 * l,
-            (2.0 - f) * l2,
-            -s * 6.0 * l,
-            (4.0 + f) * l2,
-        ]
-        .map(|v| v * c);
-        put(&mut k, &idx, &kb);
+        let (b, e) = (s * 6.0 * l, (4.0 + f) * l2);
+        let g = (2.0 - f) * l2;
+        #[rustfmt::skip]
+        let kb = Matrix4::new(
+            12.0, b, -12.0, b,
+            b, e, -b, g,
+            -12.0, -b, 12.0, -b,
+            b, g, -b, e,
+        ) * c;
+        scatter(&mut k, idx, &kb);
         if !lumped {
             let mu = (bm.density * bm.area + bm.nsm) * l / ((1.0 + f) * (1.0 + f));
             let a = 13.0 / 35.0 + 7.0 * f / 10.0 + f * f / 3.0;
@@ -95,8 +79,14 @@ pub fn beam_local(bm: &Beam, length: f64, lumped: bool) -> ([f64; 144], [f64; 14
             let e = (1.0 / 105.0 + f / 60.0 + f * f / 120.0) * l2;
             let g = (1.0 / 140.0 + f / 60.0 + f * f / 120.0) * l2;
             let (b, d) = (s * b, s * d);
-            let mb = [a, b, cc, -d, b, e, d, -g, cc, d, a, -b, -d, -g, -b, e].map(|v| v * mu);
-            put(&mut m, &idx, &mb);
+            #[rustfmt::skip]
+            let mb = Matrix4::new(
+                a, b, cc, -d,
+                b, e, d, -g,
+                cc, d, a, -b,
+                -d, -g, -b, e,
+            ) * mu;
+            scatter(&mut m, idx, &mb);
         }
     }
     let mt = (bm.density * bm.area + bm.nsm) * l;
@@ -107,71 +97,58 @@ pub fn beam_local(bm: &Beam, length: f64, lumped: bool) -> ([f64; 144], [f64; 14
     };
     if lumped {
         for i in [0, 1, 2, 6, 7, 8] {
-            m[i * 12 + i] = mt / 2.0;
+            m[(i, i)] = mt / 2.0;
         }
-        m[3 * 12 + 3] = it / 2.0;
-        m[9 * 12 + 9] = it / 2.0;
+        m[(3, 3)] = it / 2.0;
+        m[(9, 9)] = it / 2.0;
     } else {
-        put(&mut m, &[0, 6], &[mt / 3.0, mt / 6.0, mt / 6.0, mt / 3.0]);
-        put(&mut m, &[3, 9], &[it / 3.0, it / 6.0, it / 6.0, it / 3.0]);
+        scatter(&mut m, [0, 6], &pair(mt / 3.0, mt / 6.0));
+        scatter(&mut m, [3, 9], &pair(it / 3.0, it / 6.0));
     }
     (k, m)
 }
 
-/// Rotate a local 12 x 12 matrix to global axes: T^T A T, T = diag(L, L, L, L).
-pub(super) fn to_global(a: &[f64; 144], lam: &[[f64; 3]; 3]) -> [f64; 144] {
-    let mut t = [0.0; 144];
-    for blk in 0..4 {
-        for r in 0..3 {
-            for c in 0..3 {
-                t[(3 * blk + r) * 12 + 3 * blk + c] = lam[r][c];
-            }
-        }
+/// A local 12 x 12 matrix in global axes: `R A R^T` on each 3 x 3 block,
+/// `R` the beam's rotation from local to global axes (the local matrix
+/// `T^T A T` with `T = diag(R^T, R^T, R^T, R^T)`, by blocks: no 12 x 12
+/// product).
+pub(super) fn to_global(a: &Mat12, rot: &Rotation3<f64>) -> Mat12 {
+    let r = rot.matrix();
+    let rt = r.transpose();
+    let mut ar = Mat12::zeros();
+    for blk in (0..12).step_by(3) {
+        a.fixed_columns::<3>(blk)
+            .mul_to(&rt, &mut ar.fixed_columns_mut::<3>(blk));
     }
-    // tmp = A T
-    let mut tmp = [0.0; 144];
-    for i in 0..12 {
-        for j in 0..12 {
-            let mut s = 0.0;
-            for q in 0..12 {
-                s += a[i * 12 + q] * t[q * 12 + j];
-            }
-            tmp[i * 12 + j] = s;
-        }
-    }
-    let mut out = [0.0; 144];
-    for i in 0..12 {
-        for j in 0..12 {
-            let mut s = 0.0;
-            for q in 0..12 {
-                s += t[q * 12 + i] * tmp[q * 12 + j];
-            }
-            out[i * 12 + j] = s;
-        }
+    let mut out = Mat12::zeros();
+    for blk in (0..12).step_by(3) {
+        r.mul_to(&ar.fixed_rows::<3>(blk), &mut out.fixed_rows_mut::<3>(blk));
     }
     out
 }
 
-/// Direction cosines of a beam (rows: local x, y, z) and its length.
-pub fn beam_frame(bm: &Beam, xa: [f64; 3], xb: [f64; 3], node_b: i64) -> Result<([[f64; 3]; 3], f64), FeError> {
-    let d = sub(xb, xa);
-    let l = norm(d);
-    if l <= 1e-12 * (1.0 + norm(xa).max(norm(xb))) {
+/// The rotation of a beam from its local axes to global axes (columns: the
+/// local x, y, z axes in global axes) and its length [m].
+pub fn beam_frame(bm: &Beam, xa: [f64; 3], xb: [f64; 3], node_b: i64) -> Result<(Rotation3<f64>, f64), FeError> {
+    let (xa, xb) = (Vector3::from(xa), Vector3::from(xb));
+    let d = xb - xa;
+    let l = d.norm();
+    if l <= 1e-12 * (1.0 + xa.norm().max(xb.norm())) {
         return Err(FeError::ZeroLength {
             element: bm.id,
             node: node_b,
         });
     }
-    let ex = scale(d, 1.0 / l);
-    let v = bm.orientation;
-    let z = cross(ex, v);
-    let nz = norm(z);
-    if nz <= 1e-8 * norm(v) || norm(v) == 0.0 {
+    let ex = d * (1.0 / l);
+    let v = Vector3::from(bm.orientation);
+    let z = ex.cross(&v);
+    let nz = z.norm();
+    if nz <= 1e-8 * v.norm() || v.norm() == 0.0 {
         return Err(FeError::BadOrientation { element: bm.id });
     }
-    let ez = scale(z, 1.0 / nz);
-    let ey = cross(ez, ex);
-    Ok(([ex, ey, ez], l))
+    let ez = z * (1.0 / nz);
+    let ey = ez.cross(&ex);
+    Ok((Rotation3::from_basis_unchecked(&[ex, ey, ez]), l))
 }
 
 pub(super) fn check_beam(bm: &Beam) -> Result<(), FeError> {

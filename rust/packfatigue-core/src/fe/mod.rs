@@ -16,6 +16,10 @@
 //! Nastran's CBAR/CBEAM default. The lumped mass puts half the beam's mass
 //! and torsional inertia at each end.
 //!
+//! The small fixed-size algebra (the 12 x 12 beam matrices, the beam's
+//! rotation, the 6 x 6 rigid-arm transforms of rigid links and mass
+//! offsets) is nalgebra's, on the stack; faer holds the sparse K and M.
+//!
 //! Files: `element.rs` (the beam), `rigid.rs` (rigid links, rigid-body
 //! motions), `assembly.rs` (sparse assembly onto the free set),
 //! `error.rs` ([`FeError`]).
@@ -30,7 +34,7 @@ mod rigid;
 use rigid::rigid_row;
 
 pub use assembly::assemble;
-pub use element::{beam_frame, beam_local};
+pub use element::{beam_frame, beam_local, Mat12};
 pub use error::FeError;
 
 /// A 3-D beam.

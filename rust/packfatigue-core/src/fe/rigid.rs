@@ -2,22 +2,26 @@
 //! resolved onto independent ones (chains followed), and the rigid-body
 //! motions the constraints leave.
 
-use super::element::{norm, sub};
+use nalgebra::{Matrix6, RowVector6, Vector3};
+
 use super::error::FeError;
 use super::{Assembled, ModelInput};
 
+/// The 6 x 6 map from the motion of a point to that of a point rigidly
+/// attached to it at the arm `r`: `u = u_0 + theta_0 x r = u_0 - S(r)
+/// theta_0` (`S(r)` the cross-product matrix), `theta = theta_0`. Rigid
+/// links and the offsets of masses follow it; about the origin (`r` the
+/// position) its columns are the six rigid-body motions.
+pub(super) fn rigid_arm(r: Vector3<f64>) -> Matrix6<f64> {
+    let mut t = Matrix6::identity();
+    t.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-r).cross_matrix());
+    t
+}
+
 /// Row `c` of the rigid-body motion matrix of a point at `x`: the value of
 /// DOF `c` for unit motions (tx, ty, tz, rx, ry, rz about the origin).
-pub(super) fn rigid_row(x: [f64; 3], c: usize) -> [f64; 6] {
-    // u = t + theta x r
-    match c {
-        0 => [1.0, 0.0, 0.0, 0.0, x[2], -x[1]],
-        1 => [0.0, 1.0, 0.0, -x[2], 0.0, x[0]],
-        2 => [0.0, 0.0, 1.0, x[1], -x[0], 0.0],
-        3 => [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
-        4 => [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
-        _ => [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
-    }
+pub(super) fn rigid_row(x: [f64; 3], c: usize) -> RowVector6<f64> {
+    rigid_arm(Vector3::from(x)).row(c).into_owned()
 }
 
 /// Resolve the rigid links into dependent-DOF expansions on independent DOFs.
@@ -57,20 +61,16 @@ pub(super) fn resolve_rigids(inp: &ModelInput) -> Result<Vec<Option<(i64, Vec<(u
                 });
             }
             owner[d] = Some(rg.id);
-            let r = sub(inp.xyz[d], inp.xyz[i]);
+            let arm = rigid_arm(Vector3::from(inp.xyz[d]) - Vector3::from(inp.xyz[i]));
             for c in 0..6 {
                 if !rg.dofs[c] {
                     continue;
                 }
-                let bi = 6 * i;
-                let terms = match c {
-                    // u_d = u_i + theta_i x r
-                    0 => vec![(bi, 1.0), (bi + 4, r[2]), (bi + 5, -r[1])],
-                    1 => vec![(bi + 1, 1.0), (bi + 5, r[0]), (bi + 3, -r[2])],
-                    2 => vec![(bi + 2, 1.0), (bi + 3, r[1]), (bi + 4, -r[0])],
-                    _ => vec![(bi + c, 1.0)],
-                };
-                let terms = terms.into_iter().filter(|t| t.1 != 0.0).collect();
+                // u_d = u_i + theta_i x r
+                let terms = (0..6)
+                    .filter(|&q| arm[(c, q)] != 0.0)
+                    .map(|q| (6 * i + q, arm[(c, q)]))
+                    .collect();
                 direct[6 * d + c] = Some((rg.id, terms));
             }
         }
@@ -152,7 +152,7 @@ pub(super) fn resolve_rigids(inp: &ModelInput) -> Result<Vec<Option<(i64, Vec<(u
 /// How many independent rigid-body motions the SPCs and grounded springs
 /// leave free: 6 minus the rank of the rigid motions on the constrained DOFs.
 pub(super) fn admissible_rigid_dim(inp: &ModelInput, asm: &Assembled, fixed: &[bool]) -> usize {
-    let mut rows: Vec<[f64; 6]> = Vec::new();
+    let mut rows: Vec<RowVector6<f64>> = Vec::new();
     for (d, &f) in fixed.iter().enumerate() {
         if f {
             rows.push(rigid_row(asm.xyz[d / 6], d % 6));
@@ -168,18 +168,21 @@ pub(super) fn admissible_rigid_dim(inp: &ModelInput, asm: &Assembled, fixed: &[b
         }
     }
     // scale the rotational columns by a length so the rank test is unitless
-    let lscale = asm.xyz.iter().map(|x| norm(*x)).fold(0.0_f64, f64::max).max(1e-3);
+    let lscale = asm
+        .xyz
+        .iter()
+        .map(|x| Vector3::from(*x).norm())
+        .fold(0.0_f64, f64::max)
+        .max(1e-3);
     6 - rank6(&rows, lscale)
 }
 
-pub(super) fn rank6(rows: &[[f64; 6]], lscale: f64) -> usize {
-    let mut a: Vec<[f64; 6]> = rows
+pub(super) fn rank6(rows: &[RowVector6<f64>], lscale: f64) -> usize {
+    let mut a: Vec<RowVector6<f64>> = rows
         .iter()
         .map(|r| {
             let mut s = *r;
-            for v in s.iter_mut().take(3) {
-                *v *= lscale;
-            }
+            s.fixed_columns_mut::<3>(0).scale_mut(lscale);
             s
         })
         .collect();
@@ -201,9 +204,7 @@ pub(super) fn rank6(rows: &[[f64; 6]], lscale: f64) -> usize {
         let p = a[rank];
         for r in a.iter_mut().skip(rank + 1) {
             let f = r[col] / p[col];
-            for c in 0..6 {
-                r[c] -= f * p[c];
-            }
+            *r -= p * f;
         }
         rank += 1;
     }

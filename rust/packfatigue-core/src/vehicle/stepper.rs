@@ -1,6 +1,7 @@
 //! The discrete matrices of the nonlinear vehicle and its stepping loop.
 
 use faer::prelude::*;
+use nalgebra::{SMatrix, SVector};
 
 use super::corner::CornerLaw;
 use super::VehicleError;
@@ -14,6 +15,9 @@ pub const N_CORNER_FORCES: usize = 8;
 pub const N_FEEDBACK: usize = 16;
 /// Iterations of the corner-force fixed point before giving up.
 const MAX_ITERATIONS: usize = 200;
+/// `G = C_fb Gb_n`: the corner quantities' response to the corner forces
+/// of the step.
+type FeedbackGain = SMatrix<f64, N_FEEDBACK, N_CORNER_FORCES>;
 /// States below this magnitude are set to zero (no subnormal numbers; as
 /// the LTI integrator does).
 const FLUSH: f64 = 1e-250;
@@ -29,7 +33,7 @@ pub struct NonlinearVehicle {
     gb_road: Vec<f64>,
     gb_force: Vec<f64>,
     c_fb: Vec<f64>,
-    g: [[f64; N_CORNER_FORCES]; N_FEEDBACK],
+    g: FeedbackGain,
     c_out: Vec<f64>,
     d_out: Vec<f64>,
     keep: Vec<usize>,
@@ -197,12 +201,7 @@ impl NonlinearVehicle {
         check_finite("the discrete transition matrix", phi.as_ref())?;
         let gb_road = Mat::from_fn(ns, N_ROAD_INPUTS, |i, j| gb[(i, j)]);
         let gb_force = Mat::from_fn(ns, N_CORNER_FORCES, |i, j| gb[(i, N_ROAD_INPUTS + j)]);
-        let mut g = [[0.0; N_CORNER_FORCES]; N_FEEDBACK];
-        for (r, row) in g.iter_mut().enumerate() {
-            for (j, v) in row.iter_mut().enumerate() {
-                *v = (0..ns).map(|i| c_fb[(r, i)] * gb_force[(i, j)]).sum();
-            }
-        }
+        let g = FeedbackGain::from_fn(|r, j| (0..ns).map(|i| c_fb[(r, i)] * gb_force[(i, j)]).sum());
         let load: f64 = corners.iter().map(|c| c.preload_n).fold(1.0, f64::max);
         Ok(Self {
             ns,
@@ -256,10 +255,7 @@ impl NonlinearVehicle {
         sample: usize,
     ) -> Result<(usize, [f64; 4]), VehicleError> {
         for it in 1..=MAX_ITERATIONS {
-            let mut y = *y0;
-            for (r, yr) in y.iter_mut().enumerate() {
-                *yr += dot(&self.g[r], f);
-            }
+            let y: [f64; N_FEEDBACK] = (SVector::from(*y0) + self.g * SVector::from(*f)).into();
             let (fnew, contact) = self.corner_forces(&y, u);
             let diff = fnew
                 .iter()
