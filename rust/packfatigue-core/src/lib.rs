@@ -42,5 +42,7 @@ pub use error::RainflowError;
 pub use faer;
 pub use fe::FeError;
 pub use lti::LtiError;
+/// nalgebra, re-exported: `fe::beam_frame` and `fe::Mat12` are its types.
+pub use nalgebra;
 pub use simd::Simd;
 pub use vehicle::VehicleError;

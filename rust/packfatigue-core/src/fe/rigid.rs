@@ -167,7 +167,8 @@ pub(super) fn admissible_rigid_dim(inp: &ModelInput, asm: &Assembled, fixed: &[b
             }
         }
     }
-    // scale the rotational columns by a length so the rank test is unitless
+    // scale the translational columns by a length: the rotational ones hold
+    // lever arms [m], so every column is then a length and the rank test unitless
     let lscale = asm
         .xyz
         .iter()
