@@ -127,8 +127,9 @@ class _Package(types.ModuleType):
     where every import finds it, and ``pf.modes`` stays the function."""
 
     def __setattr__(self, name: str, value: Any) -> None:
-        if isinstance(value, types.ModuleType) and _HOME.get(name):
-            return
+        if (isinstance(value, types.ModuleType) and value.__name__ == f"{__name__}.{name}"
+                and _HOME.get(name)):
+            return  # the subpackage itself: pf.<name> is its function
         super().__setattr__(name, value)
 
 
