@@ -384,11 +384,14 @@ def _fds(res: PlotSource, path: Path) -> None:
     tests = list(dict.fromkeys(t["test"].to_list()))
     n = len(nodes)
     fig = _figure(3.2 * n + 1.0, 5.6)
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.1, top=0.88, wspace=0.3, hspace=0.35)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.1, top=0.88, wspace=0.08, hspace=0.12)
     colors = _colors(len(tests))
+    # one row of FDS, one of ratios, each row on one y scale: tick labels on
+    # the outer panels only (each label is several artists to draw)
+    axes = fig.subplots(2, n, sharex=True, sharey="row", squeeze=False)
     for k, node in enumerate(nodes):
         tn = t.filter(pl.col("node") == node)
-        ax, ax2 = fig.add_subplot(2, n, k + 1), fig.add_subplot(2, n, n + k + 1)
+        ax, ax2 = axes[0, k], axes[1, k]
         first = tn.filter(pl.col("test") == tests[0])
         ax.loglog(first["f0_hz"], np.maximum(first["mission_fds"].to_numpy(), 1e-300), "k-",
                   lw=1.6, label="roads, target distance")
@@ -400,8 +403,9 @@ def _fds(res: PlotSource, path: Path) -> None:
         ax2.axhline(1.0, color="k", lw=0.8)
         for a in (ax, ax2):
             _log_ticks(a)
-            a.grid(True, which="both", lw=0.3)
+            a.grid(True, which="major", lw=0.3)
             a.tick_params(labelsize=7)
+            a.label_outer()
         _title(ax, f"node {node}", fontsize=9)
         ax2.set_xlabel("natural frequency f0 [Hz]", fontsize=8)
         if k == 0:

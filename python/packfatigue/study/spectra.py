@@ -213,8 +213,13 @@ def periodogram(x: np.ndarray, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
     return np.fft.rfftfreq(n, 1.0 / fs_hz), p
 
 
-def spectral_table(study: StudyLike, loads: list[Load]) -> pl.DataFrame:
-    """Rainflow against the spectral estimate, per load and node (one block)."""
+def spectral_table(study: StudyLike, loads: list[Load], kurtosis: pl.DataFrame | None = None
+                   ) -> pl.DataFrame:
+    """Rainflow against the spectral estimate, per load and node (one block);
+    ``kurtosis``: the ``loads`` table, whose ``kurtosis_excess`` is taken
+    instead of computed again."""
+    known = {} if kurtosis is None else {
+        (a, int(n)): float(k) for a, n, k in kurtosis.select("load", "node", "kurtosis_excess").iter_rows()}
     cfg = study.config
     dmg, method = cfg["damage"], cfg["tailoring"]["spectral_method"]
     beta = float(dmg["beta"])
@@ -233,7 +238,8 @@ def spectral_table(study: StudyLike, loads: list[Load]) -> pl.DataFrame:
             r = est / float(rain[j]) if rain[j] > 0 else math.nan
             rows.append({"load": ld.name, "kind": ld.kind, "node": int(node),
                          "gaussian_drive": gaussian,
-                         "excess_kurtosis": float(stats.kurtosis(x)) if np.ptp(x) > 0 else 0.0,
+                         "excess_kurtosis": known[(ld.name, int(node))] if (ld.name, int(node))
+                         in known else (float(stats.kurtosis(x)) if np.ptp(x) > 0 else 0.0),
                          "rainflow_damage": float(rain[j]), "spectral_damage": float(est),
                          "spectral_over_rainflow": r,
                          "disagree": bool(gaussian and not (1 / DISAGREE <= r <= DISAGREE))})
@@ -255,7 +261,7 @@ def spectra_tables(study: StudyLike, prep: Prepared, modes: StudyModes, loads: l
         f0 = f0[f0 < min(ld.fs_hz for ld in loads) / 2]
     out: dict[str, pl.DataFrame] = {}
     if f0.size < 2:
-        out["spectral"] = spectral_table(study, loads)
+        out["spectral"] = spectral_table(study, loads, tables.get("loads"))
         return out
     out["fds"], keep = _fds_rows(study, loads, f0, q, b)
     mission_s = sum(ld.duration_s * ld.repetitions for ld in loads if ld.kind == "road")
@@ -271,7 +277,7 @@ def spectra_tables(study: StudyLike, prep: Prepared, modes: StudyModes, loads: l
         "ers_test_over_roads": pl.Float64, "compression": pl.Float64})
     ref = str(keep["ref_name"][0]) if "ref_name" in keep else ""
     out["tailored_check"] = _check(study, prep, modes, ref, tailored, tables)
-    out["spectral"] = spectral_table(study, loads)
+    out["spectral"] = spectral_table(study, loads, tables.get("loads"))
     return out
 
 

@@ -25,15 +25,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import polars as pl
 
 from .._validate import positive
 from ..excitation.psd import PsdProfile
 from ..units import G
 from .fds import Response, ers, ers_from_psd, fds
+
+if TYPE_CHECKING:
+    import polars as pl
 
 __all__ = ["mission_fds", "mission_ers", "shaker_fds", "equivalent_psd", "EquivalentPsd"]
 
@@ -100,6 +102,8 @@ class EquivalentPsd:
 
     def table(self) -> pl.DataFrame:
         """f0 [Hz], PSD [g^2/Hz] and, when checked, ERS test / mission."""
+        import polars as pl
+
         cols: dict[str, Any] = {"f0_hz": self.profile.freq_hz, "psd_g2_per_hz": self.profile.psd}
         if self.ers_ratio is not None:
             cols["ers_test_over_mission"] = self.ers_ratio
