@@ -151,3 +151,14 @@ def test_spectral_estimates_agree_on_gaussian_loads_and_flag_a_broken_one(result
                 repetitions=1, nodes=(1,))
     t = spectral_table(pf.Study.default(), [good, bad])
     assert t["disagree"].to_list() == [False, True], t
+
+
+def test_the_report_shows_the_spectra_and_the_tailored_check(result, tmp_path):
+    html = (result.write(tmp_path / "out") / "report.html").read_text()
+    section = html[html.index('<h2 id="spectra">'):html.index('<h2 id="inputs">')]
+    assert "falls short at 12.9 to 15.1 Hz" in section  # ISO at 41000101 (the washboard)
+    for row in result.tables["tailored_check"].iter_rows(named=True):
+        assert f"<td>{row['vehicle_over_tailored']:.5g}</td>" in section, row  # five digits
+    assert "profiles/tailored-21h.csv" in section and "profiles/tailored-8h.csv" in section
+    for name in ("fds.png", "tailored.png"):
+        assert f'alt="{name}"' in html

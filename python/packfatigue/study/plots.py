@@ -379,6 +379,8 @@ def _shaker_drive(res: PlotSource, path: Path) -> None:
 
 
 def _fds(res: PlotSource, path: Path) -> None:
+    from matplotlib.ticker import NullLocator
+
     t = res.tables["fds"]
     nodes = list(dict.fromkeys(t["node"].to_list()))
     tests = list(dict.fromkeys(t["test"].to_list()))
@@ -403,6 +405,9 @@ def _fds(res: PlotSource, path: Path) -> None:
         ax2.axhline(1.0, color="k", lw=0.8)
         for a in (ax, ax2):
             _log_ticks(a)
+            # the FDS spans some 16 decades: no minor ticks on y (each tick
+            # is several artists; they were most of the drawing time)
+            a.yaxis.set_minor_locator(NullLocator())
             a.grid(True, which="major", lw=0.3)
             a.tick_params(labelsize=7)
             a.label_outer()

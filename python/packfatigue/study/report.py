@@ -145,6 +145,24 @@ def _bands(f: np.ndarray, below: np.ndarray) -> str:
     return ", ".join(out)
 
 
+def _check_table(chk: pl.DataFrame | None) -> str:
+    """Vehicle / test per node: the tailored tests beside the standard."""
+    if chk is None or chk.height == 0:
+        return ""
+    hours = list(dict.fromkeys(chk["duration_h"].to_list()))
+    ref = html.escape(str(chk["reference_test"][0]))
+    head = ("<tr><th>node</th>" + "".join(f"<th>tailored {h:g} h</th>" for h in hours)
+            + f"<th>{ref}</th></tr>")
+    rows = []
+    for (node,), g in chk.group_by("node", maintain_order=True):
+        cells = "".join(f"<td>{_fmt(float(g.filter(pl.col('duration_h') == h)['vehicle_over_tailored'][0]))}"
+                        "</td>" for h in hours)
+        rows.append(f"<tr><td>{node}</td>{cells}<td>{_fmt(float(g['vehicle_over_reference'][0]))}</td></tr>")
+    return ("<p>Vehicle / test pseudo-damage per node through the shaker simulation (1 = the "
+            "test reproduces the roads; table tailored_check):</p><div class=\"wide\"><table>"
+            + head + "".join(rows) + "</table></div>")
+
+
 def _spectra_html(res: ResultLike) -> str:
     """The damage spectra, the tailored test and the spectral estimates."""
     t = res.tables
@@ -182,19 +200,14 @@ def _spectra_html(res: ResultLike) -> str:
                     f"{np.nanmin(ers):.3g} to {np.nanmax(ers):.3g} times the roads' largest"
                     + (" (more severe in peak than the roads: a Gaussian test of compressed time "
                        "peaks higher than the road blocks)" if np.nanmax(ers) > 1 else ""))
-            if chk is not None and chk.height:
-                c = chk.filter(pl.col("duration_h") == float(h))
-                line += "; through the shaker simulation, vehicle / test per node: " + ", ".join(
-                    f"{n}: {a:.3g} (the {rt} test: {b2:.3g})" for n, a, b2, rt in c.select(
-                        "node", "vehicle_over_tailored", "vehicle_over_reference",
-                        "reference_test").iter_rows())
             lis.append(line)
         parts.append("<p>The tailored test: the roads' FDS referred to the table through the "
                      "first simulated shaker test (the pack's transmissibility at each natural "
                      "frequency), the largest over the nodes, inverted for the test duration "
                      "(Miles' narrow-band approximation; a linear pack between table and nodes). "
                      "Drive synthesised from it and run on that test's fixture:</p><ul>"
-                     + "".join(f"<li>{html.escape(x)}</li>" for x in lis) + "</ul>")
+                     + "".join(f"<li>{html.escape(x)}</li>" for x in lis) + "</ul>"
+                     + _check_table(chk))
     sp = t.get("spectral")
     if sp is not None and sp.height:
         g = sp.filter(pl.col("gaussian_drive"))
