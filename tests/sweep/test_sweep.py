@@ -17,7 +17,6 @@ import pytest
 import packfatigue as pf
 from packfatigue.study import stages
 from packfatigue.sweep import Parameter, SweepConfigError, SweepSpec, run_spec, sweep
-from packfatigue.sweep import run as sweep_run
 
 REDUCED = """\
 seed = 3
@@ -75,7 +74,7 @@ def test_counting_only_parameters_share_one_simulation(reduced, monkeypatch):
         calls.append(1)
         return real(*a, **kw)
 
-    monkeypatch.setattr(sweep_run, "road_load", counted)
+    monkeypatch.setattr(stages, "road_load", counted)  # what study_loads calls
     km = float(reduced.config["usage"]["target_km"])
     res = sweep(reduced, {"damage.beta": [3.0, 4.0, 5.0, 6.0], "usage.target_km": [km, 2 * km]},
                 client="inprocess")

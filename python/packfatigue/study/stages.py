@@ -30,10 +30,12 @@ from .errors import StudyConfigError
 from .loads import Load
 from .measured import read_measured
 from .prepare import Prepared, output_stride, stage_rng
+from .progress import Progress, Timer
 from .spec import StudyLike
 from .usage import shaker_repetitions
 
-__all__ = ["StudyModes", "solve_modes", "drive_rng", "shaker_loads", "simulated_shaker", "road_load", "road_tyre",
+__all__ = ["StudyModes", "solve_modes", "drive_rng", "shaker_loads", "simulated_shaker", "road_load",
+           "study_loads", "road_tyre",
            "ENVELOPING_ROADS"]
 
 
@@ -210,3 +212,22 @@ def road_load(study: StudyLike, prep: Prepared, modes: StudyModes, i: int, r: di
                 mode_numbers=np.asarray(res.mode_numbers),
                 mode_frequencies_hz=np.asarray(res.frequencies_hz), excitation={"x_m": x, "z_m": z},
                 test=r["name"], corners=_corners(res))
+
+
+def study_loads(study: StudyLike, prep: Prepared, modes: StudyModes, bar: Progress | None = None,
+                timer: Timer | None = None) -> list[Load]:
+    """Every load of the study, as the damage stage counts them: the roads'
+    (in ``[[roads]]`` order), then each shaker test's (its profiles in
+    order). The shaker tests are simulated first and the roads second, timed
+    as the ``shaker`` and ``vehicle`` stages of ``timer`` when one is given.
+    """
+    bar = bar or Progress(False)
+    timer = timer or Timer()
+    shakers: list[Load] = []
+    with timer.stage("shaker"):
+        for i, sh in bar.iter(list(enumerate(study.config["shakers"])), "shaker"):
+            shakers += shaker_loads(study, prep, modes, i, sh)
+    with timer.stage("vehicle"):
+        roads = [road_load(study, prep, modes, i, r)
+                 for i, r in bar.iter(list(enumerate(study.config["roads"])), "vehicle")]
+    return roads + shakers

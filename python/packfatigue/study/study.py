@@ -53,12 +53,11 @@ else:  # pragma: no cover - Python 3.10
 from . import config as schema
 from .config import DEFAULT_TOML
 from .errors import StudyConfigError
-from .loads import Load
 from .prepare import prepare
 from .progress import Progress, Timer
 from .result import StudyResult
 from .spectra import spectra_tables
-from .stages import road_load, shaker_loads, solve_modes
+from .stages import solve_modes, study_loads
 from .tables import build_tables
 from .verdict import caveats
 
@@ -189,15 +188,7 @@ class Study:
             prep = prepare(self)
         with timer.stage("modes"):
             modes = solve_modes(self, prep)
-        loads: list[Load] = []
-        with timer.stage("shaker"):
-            for i, sh in bar.iter(list(enumerate(self.config["shakers"])), "shaker"):
-                loads += shaker_loads(self, prep, modes, i, sh)
-        with timer.stage("vehicle"):
-            road_loads = []
-            for i, r in bar.iter(list(enumerate(self.config["roads"])), "vehicle"):
-                road_loads.append(road_load(self, prep, modes, i, r))
-        loads = road_loads + loads
+        loads = study_loads(self, prep, modes, bar, timer)
         with timer.stage("damage"):
             tables = build_tables(self, prep, modes, loads, bar)
         with timer.stage("spectra"):

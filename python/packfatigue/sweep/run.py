@@ -32,7 +32,7 @@ from typing import Any
 from ..study import Study
 from ..study.prepare import prepare, usage_table
 from ..study.progress import Progress
-from ..study.stages import StudyModes, road_load, shaker_loads, solve_modes
+from ..study.stages import StudyModes, solve_modes, study_loads
 from ..study.tables import build_tables, load_damage
 from .variants import Variant, apply, need
 
@@ -139,10 +139,7 @@ def evaluate_group(base: dict[str, Any], source: str | None, items: list[Item],
                 if sk not in _MODES:
                     _MODES[sk] = solve_modes(study, prep)
                 modes = _MODES[sk]
-                loads = []
-                for i, sh in enumerate(study.config["shakers"]):
-                    loads += shaker_loads(study, prep, modes, i, sh)
-                loads = [road_load(study, prep, modes, i, r) for i, r in enumerate(study.config["roads"])] + loads
+                loads = study_loads(study, prep, modes)
             # counting-only changes: the same loads, the usage's repetitions
             n_roads = len(study.config["roads"])
             these = [replace(ld, repetitions=int(prep.usage["repetitions"][i])) if i < n_roads else ld
