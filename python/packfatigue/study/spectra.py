@@ -50,8 +50,7 @@ import polars as pl
 from ..excitation.psd import PsdProfile
 from ..fatigue.spectral import spectral_damage
 from ..signals import stats
-from ..tailoring.fds import fds_ers
-from ..tailoring.mission import equivalent_psd
+from ..tailoring.mission import equivalent_psd, load_spectra
 from ..units import G
 from .loads import Load
 from .prepare import Prepared
@@ -82,16 +81,6 @@ def f0_grid(tailoring: dict[str, Any]) -> np.ndarray:
                         int(tailoring["n_f0"]))
 
 
-def _spectra(ld: Load, j: int, f0: np.ndarray, q: float, b: float, *, drive: bool = False
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """FDS for the load's repetitions and ERS of node ``j`` (or of the
-    table drive): a road's passes each from rest, a shaker block repeating
-    seamlessly."""
-    x = ld.excitation["drive_m_per_s2"] if drive else ld.acceleration_m_per_s2[j]
-    return fds_ers(x, ld.fs_hz, f0_hz=f0, q=q, b=b, repeats=int(ld.repetitions),
-                   periodic=ld.kind == "shaker")
-
-
 def _fds_rows(study: StudyLike, loads: list[Load], f0: np.ndarray, q: float, b: float
               ) -> tuple[pl.DataFrame, dict[str, np.ndarray]]:
     """The ``fds`` table, and per node (as a string) the mission FDS and ERS
@@ -103,15 +92,15 @@ def _fds_rows(study: StudyLike, loads: list[Load], f0: np.ndarray, q: float, b: 
                                         for ld in loads if ld.test == t)), None)
     table = None
     if ref is not None:  # the table drive, the same at every node
-        parts = [_spectra(ld, 0, f0, q, b, drive=True) for ld in loads if ld.test == ref]
+        parts = [load_spectra(ld, 0, f0, q=q, b=b, drive=True) for ld in loads if ld.test == ref]
         table = (np.sum([p[0] for p in parts], axis=0), np.max([p[1] for p in parts], axis=0))
     for j, node in enumerate(study.nodes):
-        roads = [_spectra(ld, j, f0, q, b) for ld in loads if ld.kind == "road"]
+        roads = [load_spectra(ld, j, f0, q=q, b=b) for ld in loads if ld.kind == "road"]
         mission = np.sum([r[0] for r in roads], axis=0) if roads else np.zeros(f0.size)
         m_ers = np.max([r[1] for r in roads], axis=0) if roads else np.zeros(f0.size)
         keep[f"mission/{node}"], keep[f"mission_ers/{node}"] = mission, m_ers
         for t in tests:
-            parts = [_spectra(ld, j, f0, q, b) for ld in loads if ld.test == t]
+            parts = [load_spectra(ld, j, f0, q=q, b=b) for ld in loads if ld.test == t]
             d = np.sum([p[0] for p in parts], axis=0)
             if t == ref and table is not None:
                 keep[f"ref/{node}"] = d

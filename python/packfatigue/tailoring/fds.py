@@ -108,21 +108,35 @@ def fds_ers(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float =
     The oscillators are stepped and counted in the Rust core in one pass,
     eight at a time per core, without keeping their responses (the result
     equals `oscillator_response` counted by `packfatigue.pseudo_damage`)."""
-    fs = positive(fs_hz, "fs_hz", "Hz")
-    qq, bb = _check(q, b, response)
-    f = _f0(f0_hz, fs)
+    fs, f, qq, bb = _options(fs_hz, f0_hz, q, b, response, residue, repeats)
     a = _drive(acc_m_per_s2)
-    if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
-        raise ValueError(f"repeats must be a whole number >= 1; got {repeats!r}")
-    if residue not in ("half", "discard", "full"):
-        raise ValueError(f"residue must be 'half', 'discard' or 'full'; got {residue!r}")
     from .. import _core
 
     d, e = _core.fds_ers(a, fs, np.ascontiguousarray(f), 0.5 / qq, bb, residue, int(repeats),
                          bool(periodic))
+    return _in_response(d, e, f, bb, response)
+
+
+def _options(fs_hz: float, f0_hz: Any, q: float, b: float, response: str, residue: str,
+             repeats: Any) -> tuple[float, np.ndarray, float, float]:
+    """The checked ``(fs, f0, q, b)`` of `fds_ers` and `FdsStream`."""
+    fs = positive(fs_hz, "fs_hz", "Hz")
+    qq, bb = _check(q, b, response)
+    f = _f0(f0_hz, fs)
+    if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
+        raise ValueError(f"repeats must be a whole number >= 1; got {repeats!r}")
+    if residue not in ("half", "discard", "full"):
+        raise ValueError(f"residue must be 'half', 'discard' or 'full'; got {residue!r}")
+    return fs, f, qq, bb
+
+
+def _in_response(d: Any, e: Any, f: np.ndarray, b: float, response: str
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """The core's pseudo-velocity spectra in ``response``: the displacement
+    is ``w0 z / w0``, its FDS the pseudo-velocity's over ``w0**b``."""
     if response == "displacement":
         w0 = 2 * np.pi * f
-        d, e = d / w0**bb, e / w0
+        d, e = d / w0**b, e / w0
     return np.asarray(d), np.asarray(e)
 
 
@@ -147,13 +161,7 @@ class FdsStream:
     def __init__(self, fs_hz: float, *, f0_hz: Any, q: float = 10.0, b: float = 5.0,
                  response: Response = "displacement",
                  residue: Literal["half", "discard", "full"] = "half", repeats: int = 1) -> None:
-        fs = positive(fs_hz, "fs_hz", "Hz")
-        qq, bb = _check(q, b, response)
-        self._f = _f0(f0_hz, fs)
-        if isinstance(repeats, bool) or not isinstance(repeats, (int, np.integer)) or repeats < 1:
-            raise ValueError(f"repeats must be a whole number >= 1; got {repeats!r}")
-        if residue not in ("half", "discard", "full"):
-            raise ValueError(f"residue must be 'half', 'discard' or 'full'; got {residue!r}")
+        fs, self._f, qq, bb = _options(fs_hz, f0_hz, q, b, response, residue, repeats)
         from .. import _core
 
         self._b, self._response = bb, response
@@ -174,10 +182,7 @@ class FdsStream:
     def finish(self) -> tuple[np.ndarray, np.ndarray]:
         """``(fds, ers)`` of everything pushed, as `fds_ers` gives them."""
         d, e = self._s.finish()
-        if self._response == "displacement":
-            w0 = 2 * np.pi * self._f
-            d, e = d / w0**self._b, e / w0
-        return np.asarray(d), np.asarray(e)
+        return _in_response(d, e, self._f, self._b, self._response)
 
 
 def fds(acc_m_per_s2: npt.ArrayLike, fs_hz: float, *, f0_hz: Any, q: float = 10.0, b: float = 5.0,

@@ -32,12 +32,13 @@ import numpy as np
 from .._validate import positive
 from ..excitation.psd import PsdProfile
 from ..units import G
-from .fds import Response, ers, ers_from_psd, fds
+from .fds import Response, ers_from_psd, fds_ers
 
 if TYPE_CHECKING:
     import polars as pl
 
-__all__ = ["mission_fds", "mission_ers", "shaker_fds", "equivalent_psd", "EquivalentPsd"]
+__all__ = ["load_spectra", "mission_fds", "mission_ers", "shaker_fds", "equivalent_psd",
+           "EquivalentPsd"]
 
 
 def _node_index(res: Any, node: int) -> int:
@@ -45,6 +46,18 @@ def _node_index(res: Any, node: int) -> int:
     if int(node) not in nodes:
         raise ValueError(f"node {node} is not a measuring node of the study ({nodes})")
     return nodes.index(int(node))
+
+
+def load_spectra(ld: Any, j: int, f0_hz: Any, *, q: float = 10.0, b: float = 5.0,
+                 response: Response = "displacement", drive: bool = False
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """FDS for the load's repetitions and ERS at node index ``j`` of a study
+    load (or of its table drive, ``drive=True``, a simulated shaker load):
+    a road's passes each from rest, as the study counts them, a shaker
+    block repeating seamlessly (its steady response)."""
+    x = ld.excitation["drive_m_per_s2"] if drive else ld.acceleration_m_per_s2[j]
+    return fds_ers(x, ld.fs_hz, f0_hz=f0_hz, q=q, b=b, response=response,
+                   repeats=int(ld.repetitions), periodic=ld.kind == "shaker")
 
 
 def mission_fds(res: Any, node: int, f0_hz: Any, *, q: float = 10.0, b: float = 5.0,
@@ -56,8 +69,7 @@ def mission_fds(res: Any, node: int, f0_hz: Any, *, q: float = 10.0, b: float = 
     out = np.zeros(np.size(f0_hz))
     for ld in res.loads:
         if ld.kind == "road":
-            out += fds(ld.acceleration_m_per_s2[j], ld.fs_hz, f0_hz=f0_hz, q=q, b=b, response=response,
-                       repeats=int(ld.repetitions), periodic=False)
+            out += load_spectra(ld, j, f0_hz, q=q, b=b, response=response)[0]
     return out
 
 
@@ -68,8 +80,7 @@ def mission_ers(res: Any, node: int, f0_hz: Any, *, q: float = 10.0,
     out = np.zeros(np.size(f0_hz))
     for ld in res.loads:
         if ld.kind == "road":
-            out = np.maximum(out, ers(ld.acceleration_m_per_s2[j], ld.fs_hz, f0_hz=f0_hz, q=q,
-                                      response=response))
+            out = np.maximum(out, load_spectra(ld, j, f0_hz, q=q, response=response)[1])
     return out
 
 
@@ -85,8 +96,7 @@ def shaker_fds(res: Any, node: int, f0_hz: Any, *, test: str | None = None, q: f
         raise ValueError(f"no shaker test named {name!r} in the study")
     out = np.zeros(np.size(f0_hz))
     for ld in blocks:
-        out += fds(ld.acceleration_m_per_s2[j], ld.fs_hz, f0_hz=f0_hz, q=q, b=b, response=response,
-                   repeats=int(ld.repetitions), periodic=True)
+        out += load_spectra(ld, j, f0_hz, q=q, b=b, response=response)[0]
     return out
 
 
