@@ -107,6 +107,28 @@ def test_welch_sine_power_and_channels():
         stats.welch_psd(x, 0.0)
 
 
+@pytest.mark.parametrize("n, seg", [(10_000, 1024), (10_001, 1023), (4096, 4096), (777, 2), (200_003, 101)])
+@pytest.mark.parametrize("detrend", ["constant", "linear", False])
+def test_welch_equals_scipy(n, seg, detrend):
+    """packfatigue's Welch (numpy, no scipy.signal import) against
+    scipy.signal.welch with the same settings, one and several channels, odd
+    and even segments, every detrend, a remainder that fills no segment."""
+    import scipy.signal
+
+    rng = np.random.default_rng(n + seg)
+    x = rng.standard_normal((3, n)) * [[1.0], [1e-3], [50.0]] + np.arange(n) * 1e-3 + 4.0
+    f, p = stats.welch_psd(x, 512.0, nperseg=seg, detrend=detrend)
+    fs_, ps = scipy.signal.welch(x, fs=512.0, window="hann", nperseg=seg, noverlap=seg // 2,
+                                 detrend=detrend, scaling="density", axis=-1)
+    np.testing.assert_allclose(f, fs_, rtol=1e-15)
+    # atol: rounding of the signal itself (a line fitted to 2 samples leaves 1e-30)
+    np.testing.assert_allclose(p, ps, rtol=1e-9, atol=1e-20 * float(np.max(x * x)))
+    f1, p1 = stats.welch_psd(x[2], 512.0, nperseg=seg, detrend=detrend)
+    np.testing.assert_allclose(p1, p[2], rtol=1e-12)  # a channel alone
+    with pytest.raises(ValueError, match="detrend"):
+        stats.welch_psd(x, 512.0, nperseg=seg, detrend="quadratic")
+
+
 def test_compare_psd_db_golden():
     ref = pf.PsdProfile([10.0, 100.0], [1.0, 1.0])
     f = np.linspace(0, 200, 4001)

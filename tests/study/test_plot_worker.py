@@ -80,3 +80,30 @@ def test_the_switch():
     plot_worker.prestart()
     plot_worker.discard()
     assert plot_worker._SHARED is None
+
+
+def test_a_kept_figure_draws_what_a_new_one_draws(result, tmp_path):
+    """The next node's plot is drawn into the figure the last node's was
+    (its axes, ticks and legend made once): each such plot is the same,
+    byte for byte, as one drawn alone into a new figure, in either order."""
+    from packfatigue.study import plots
+
+    jobs = plots.plan(result)
+    kinds = {}
+    for name, _, draw in jobs:
+        kinds.setdefault(name.split("_")[0], []).append((name, draw))
+    kept = {k: v for k, v in kinds.items() if len(v) > 1}
+    assert {"psd", "rainflow"} <= set(kept)
+    for kind, entries in kept.items():
+        # drawn in turn, each after the others of its kind, once forwards, once backwards
+        seq = {}
+        for order in (entries, entries[::-1]):
+            plots.forget_figures()
+            for name, draw in order:
+                draw(tmp_path / name)
+                seq.setdefault(name, set()).add((tmp_path / name).read_bytes())
+        for name, draw in entries:
+            plots.forget_figures()
+            draw(tmp_path / name)
+            assert seq[name] == {(tmp_path / name).read_bytes()}, name
+    plots.forget_figures()

@@ -483,7 +483,8 @@ def test_cli_run_writes_the_report_and_prints_the_summary(tmp_path, capsys):
     total = float(re.search(r"\(total ([0-9.]+)\)", line).group(1))
     assert abs(sum(float(v) for _, v, _ in stages) - total) <= 0.01 * len(stages)
     for _, v, share in stages:
-        assert abs(int(share) - 100 * float(v) / total) <= 0.5 + 100 * 0.005 / total
+        # the share is rounded to 1 %, v and the total each to 0.005 s
+        assert abs(int(share) - 100 * float(v) / total) <= 0.5 + 2 * 100 * 0.005 / total
     assert f"report: {out / 'report.html'}" in printed
     assert (out / "report.html").is_file()
 

@@ -183,8 +183,10 @@ def welch_psd(
     resolution_hz: float | None = None,
     detrend: str | bool = "constant",
 ) -> tuple[np.ndarray, np.ndarray]:
-    """One-sided PSD by Welch's method (``scipy.signal.welch``): Hann
-    windows, 50 % overlap, density scaling.
+    """One-sided PSD by Welch's method, as ``scipy.signal.welch`` computes it
+    (periodic Hann windows, 50 % overlap, density scaling, the segments'
+    mean), in numpy: scipy.signal's import alone takes about 0.8 s, more
+    than the PSDs of a whole report.
 
     Parameters
     ----------
@@ -199,7 +201,8 @@ def welch_psd(
         Frequency resolution [Hz] wanted instead of ``nperseg``
         (``nperseg = round(fs_hz / resolution_hz)``).
     detrend : {"constant", "linear", False}, default "constant"
-        Passed to scipy.
+        What is removed from each segment before its window: its mean, its
+        least-squares line, or nothing.
 
     Returns
     -------
@@ -222,8 +225,8 @@ def welch_psd(
     >>> bool(abs(np.mean(p[1:-1]) - 2 / 1000.0) < 1e-4)  # 2 sigma^2 / fs
     True
     """
-    from scipy.signal import welch
-
+    if detrend not in ("constant", "linear", False):
+        raise ValueError(f"detrend must be 'constant', 'linear' or False; got {detrend!r}")
     a = _checked(x)
     fs = _fs(fs_hz)
     n = a.shape[-1]
@@ -245,11 +248,36 @@ def welch_psd(
             f"nperseg = {seg} is longer than the signal ({n} samples); use a coarser "
             "resolution_hz or a longer signal"
         )
-    f, p = welch(
-        a, fs=fs, window="hann", nperseg=seg, noverlap=seg // 2, detrend=detrend,
-        return_onesided=True, scaling="density", axis=-1,
-    )
-    return f, p
+    return _welch(a, fs, seg, detrend)
+
+
+def _welch(a: np.ndarray, fs: float, seg: int, detrend: str | bool) -> tuple[np.ndarray, np.ndarray]:
+    """Welch's average of ``a``'s segments of ``seg`` samples, half
+    overlapping (the last samples that fill no segment are left out)."""
+    step = seg - seg // 2
+    count = (a.shape[-1] - seg) // step + 1
+    window = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(seg) / seg)  # periodic Hann
+    scale = 1.0 / (fs * float(np.sum(window * window)))
+    nf = seg // 2 + 1
+    total = np.zeros(a.shape[:-1] + (nf,))
+    t = np.arange(seg, dtype=np.float64) - (seg - 1) / 2.0  # centred: the line's two terms part
+    tt = float(t @ t)
+    for k in range(0, count, 64):  # 64 segments at a time: bounded memory for long signals
+        idx = (np.arange(k, min(count, k + 64)) * step)[:, None] + np.arange(seg)
+        s = a[..., idx]  # (..., segments, seg), a copy
+        if detrend == "constant":
+            s = s - s.mean(axis=-1, keepdims=True)
+        elif detrend == "linear":
+            s = s - s.mean(axis=-1, keepdims=True)
+            s = s - (s @ t / tt)[..., None] * t
+        spec = np.fft.rfft(s * window, axis=-1)
+        total += np.sum(spec.real**2 + spec.imag**2, axis=-2)
+    p = total * (scale / count)
+    if seg % 2:
+        p[..., 1:] *= 2.0
+    else:
+        p[..., 1:-1] *= 2.0
+    return np.fft.rfftfreq(seg, 1.0 / fs), p
 
 
 def _band_edges(bands: Any, f_lo: float, f_hi: float) -> np.ndarray:

@@ -172,7 +172,6 @@ def draw_shared(jobs: list[Job], pdir: Path, progress: Callable[[list[Any], str]
 def _serve() -> int:  # pragma: no cover - runs in the worker process
     import io
 
-    import scipy.signal  # noqa: F401  (the Welch PSDs of the jobs drawn last)
     from matplotlib.figure import Figure
 
     from . import plots  # noqa: F401  (the modules the jobs' functions live in)

@@ -31,7 +31,7 @@ from ..units import G
 from .axes import AXIS_WORDS, reference_tests, study_axes
 from .spec import ResultLike
 
-__all__ = ["PLOTS", "PlotSource", "plan", "plot_names", "drawing_order"]
+__all__ = ["PLOTS", "PlotSource", "plan", "plot_names", "forget_figures"]
 
 #: Plot file names (without node suffix) and what they show.
 PLOTS: dict[str, str] = {
@@ -106,22 +106,63 @@ def _title(ax: Any, text: str, **kw: Any) -> None:
     ax.set_title(text, y=1.0, **kw)
 
 
-def _log_ticks(ax: Any, which: str = "xy") -> None:
-    """Ticks of a log axis: labels at the decades in plain text (no mathtext
-    to typeset) and minor ticks at 2 and 5 only (each tick is several
-    artists: the default eight per decade took most of the drawing time)."""
-    from matplotlib.ticker import LogFormatter, LogLocator, NullFormatter
+def _log_ticks(ax: Any, which: str = "xy", *, minor_grid: bool = True) -> None:
+    """Ticks and grid of a log axis: labels at the decades in plain text (no
+    mathtext to typeset), a major grid line at each, and with ``minor_grid``
+    minor grid lines at 2 and 5 drawn as one artist (`_MinorLogGrid`) instead
+    of minor ticks: each tick is five artists, and the ticks were most of the
+    report's drawing time."""
+    from matplotlib.ticker import LogFormatter, LogLocator, NullLocator
 
-    for axis in ([ax.xaxis] if "x" in which else []) + ([ax.yaxis] if "y" in which else []):
+    for name in which:
+        axis = ax.xaxis if name == "x" else ax.yaxis
         axis.set_major_locator(LogLocator(base=10.0, numticks=8))
         axis.set_major_formatter(LogFormatter(base=10.0, labelOnlyBase=True))
-        axis.set_minor_locator(LogLocator(base=10.0, subs=(2.0, 5.0), numticks=8))
-        axis.set_minor_formatter(NullFormatter())
+        axis.set_minor_locator(NullLocator())
+        if minor_grid:
+            ax.add_artist(_minor_log_grid(ax, name))
+    ax.grid(True, which="major", axis="both" if which == "xy" else which, lw=0.3)
+
+
+def _minor_log_grid(ax: Any, name: str) -> Any:
+    """Grid lines at 2 and 5 times each decade of the ``name`` axis of
+    ``ax``, as one line collection placed when the axes are drawn (so at the
+    limits they have then), styled as the major grid."""
+    import matplotlib
+    from matplotlib.collections import LineCollection
+
+    class _MinorLogGrid(LineCollection):
+        def draw(self, renderer: Any) -> None:
+            lo, hi = sorted(ax.get_xlim() if name == "x" else ax.get_ylim())
+            if lo > 0 and np.isfinite(hi):
+                decades = np.arange(np.floor(np.log10(lo)), np.ceil(np.log10(hi)) + 1)
+                at = (np.array([2.0, 5.0])[:, None] * 10.0**decades).ravel()
+                at = np.sort(at[(at >= lo) & (at <= hi)])
+                self.set_segments([[(v, 0.0), (v, 1.0)] if name == "x" else [(0.0, v), (1.0, v)]
+                                   for v in at])
+                super().draw(renderer)
+
+    rc = matplotlib.rcParams
+    return _MinorLogGrid(
+        [], colors=rc["grid.color"], linewidths=0.3, linestyles=rc["grid.linestyle"],
+        alpha=rc["grid.alpha"], zorder=1.5,  # below the lines (2), as the gridlines are
+        transform=ax.get_xaxis_transform() if name == "x" else ax.get_yaxis_transform())
 
 
 def _save(fig: Any, path: Path) -> None:
     # light PNG compression: encoding at the default level took a third of the time
     fig.savefig(path, format="png", metadata={"Software": None}, pil_kwargs={"compress_level": 1})
+
+
+#: Figures a process keeps to draw the next node's plot of the same kind
+#: into (axes, ticks and legend made once), with the result they belong to;
+#: `forget_figures` empties it when a report's plots are drawn.
+_KEPT: dict[str, tuple[Any, Any]] = {}
+
+
+def forget_figures() -> None:
+    """Drop the figures kept for the next node's plots."""
+    _KEPT.clear()
 
 
 def _colors(n: int) -> list[Any]:
@@ -169,66 +210,78 @@ def _rainflow_matrices(res: ResultLike, j: int) -> tuple[list[np.ndarray], np.nd
 def _psd_node(res: PlotSource, j: int, signals: list[tuple[np.ndarray, float]],
               path: Path) -> None:
     psds = _psds(signals, float(res.study.config["report"]["psd_resolution_hz"]))
-    fig = _figure()
-    ax = fig.add_subplot()
+    kept = _KEPT.get("psd")
+    if kept is None or kept[0] is not res:
+        kept = (res, _psd_figure(res, psds))
+        _KEPT["psd"] = kept
+    fig = kept[1]
+    ax = fig.axes[0]
     top = 0.0
+    for line, (_, p) in zip(ax.get_lines(), psds):
+        line.set_ydata(np.maximum(p[1:], 1e-30))
+        top = max(top, float(np.max(p[1:])) if p.size > 1 else 0.0)
+    prof = next((ld.excitation["profile"] for ld in res.loads
+                 if ld.excitation.get("profile") is not None), None)
+    if prof is not None:
+        top = max(top, float(np.max(prof.psd)))
+    # the limits from the data of this node alone, as a new figure would set them
+    ax.relim()
+    ax.autoscale(True)
+    ax.set_xlim(1.0, None)
+    if top > 0:
+        ax.set_ylim(top * 10.0**-PSD_DECADES, top * 3.0)
+    _title(ax, f"node {res.loads[0].nodes[j]}: PSD of the acceleration each load is counted by "
+                 f"({PSD_DECADES:g} decades shown)", fontsize=10)
+    _save(fig, path)
+
+
+def _psd_figure(res: PlotSource, psds: list[tuple[np.ndarray, np.ndarray]]) -> Any:
+    """The PSD plot's figure, its lines holding the first node's data: the
+    next nodes' plots are drawn into it (their ticks and legend made once)."""
+    fig = _figure(9.6, 4.5)
+    fig.subplots_adjust(right=0.74)
+    ax = fig.add_subplot()
     for ld, (f, p), c in zip(res.loads, psds, _colors(len(res.loads))):
         ls = "--" if ld.kind == "shaker" else "-"
         ax.loglog(f[1:], np.maximum(p[1:], 1e-30), ls, color=c, lw=1.0, label=ld.name)
-        top = max(top, float(np.max(p[1:])) if p.size > 1 else 0.0)
     for ld in res.loads:
         prof = ld.excitation.get("profile")
         if prof is not None:
             ax.loglog(prof.freq_hz, prof.psd, "k:", lw=1.2, label=f"{prof.name} (table input)")
-            top = max(top, float(np.max(prof.psd)))
             break
-    ax.set_xlim(1.0, None)
-    if top > 0:
-        ax.set_ylim(top * 10.0**-PSD_DECADES, top * 3.0)
     _log_ticks(ax)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("PSD [g^2/Hz]")
-    _title(ax, f"node {res.loads[0].nodes[j]}: PSD of the acceleration each load is counted by "
-                 f"({PSD_DECADES:g} decades shown)", fontsize=10)
-    ax.grid(True, which="both", lw=0.3)
-    ax.legend(fontsize=7, ncol=2)
-    _save(fig, path)
+    # beside the axes, placed once: "best" searched every line's points (a
+    # third of the plot's drawing) and could still cover a curve
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    return fig
 
 
 def _rainflow_node(res: PlotSource, j: int,
                    data: tuple[list[np.ndarray], np.ndarray, np.ndarray], path: Path) -> None:
-    from matplotlib.collections import LineCollection
     from matplotlib.colors import LogNorm
     from matplotlib.ticker import LogFormatter, LogLocator, MaxNLocator
 
     counts, er, em = data
-    n = len(res.loads)
-    cols = min(4, n)
-    rows = (n + cols - 1) // cols
-    fig = _figure(2.8 * cols + 1.0, 2.5 * rows)
-    fig.subplots_adjust(left=0.07, right=0.88, bottom=0.1, top=0.86)
+    kept = _KEPT.get("rainflow")
+    if kept is None or kept[0] is not res or kept[1][0] != counts[0].shape:
+        kept = (res, _rainflow_figure(res, counts[0].shape if counts else (1, 1)))
+        _KEPT["rainflow"] = kept
+    (nr, nm), fig, ax, im, cb, (rows, cols, gx, gy) = kept[1]
     pos = [c[c > 0] for c in counts]
     vmax = max((float(p.max()) for p in pos if p.size), default=1.0)
     vmin = min((float(p.min()) for p in pos if p.size), default=0.5)
-    norm = LogNorm(vmin=min(vmin, vmax / 10.0), vmax=max(vmax, 1.0))
-    # every panel has the same axes: the panels as one image (a mosaic with
-    # gaps) on one pair of axes, ticked in each panel's own units; one axes
-    # per panel was most of the report's drawing time
-    nr, nm = (counts[0].shape if counts else (1, 1))
-    gx, gy = max(2, nm // 4), max(2, nr // 3)
     mosaic = np.full((rows * (nr + gy) - gy, cols * (nm + gx) - gx), np.nan)
-    ax = fig.add_subplot()
-    frames = []
-    for k, (ld, c) in enumerate(zip(res.loads, counts)):
+    for k, c in enumerate(counts):
         r, q = divmod(k, cols)
         x0, y0 = q * (nm + gx), (rows - 1 - r) * (nr + gy)
         mosaic[y0:y0 + nr, x0:x0 + nm] = np.where(c > 0, c, np.nan)
-        frames.append([(x0, y0), (x0 + nm, y0), (x0 + nm, y0 + nr), (x0, y0 + nr), (x0, y0)])
-        ax.text(x0 + nm / 2, y0 + nr + 0.3, ld.name, ha="center", va="bottom", fontsize=8)
-    im = ax.imshow(mosaic, origin="lower", aspect="auto", norm=norm, cmap="viridis",
-                   interpolation="nearest", extent=(0, mosaic.shape[1], 0, mosaic.shape[0]))
-    ax.add_collection(LineCollection(frames, colors="0.6", linewidths=0.6))
-    ax.set_frame_on(False)
+    im.set_data(mosaic)
+    im.set_norm(LogNorm(vmin=min(vmin, vmax / 10.0), vmax=max(vmax, 1.0)))
+    cb.locator = LogLocator(base=10.0, numticks=8)
+    cb.formatter = LogFormatter(base=10.0, labelOnlyBase=True)
+    cb.minorticks_off()
     # ticks: the mean under each column of panels, the range beside each row
     mt = [v for v in MaxNLocator(nbins=3).tick_values(em[0], em[-1]) if em[0] <= v <= em[-1]]
     rt = [v for v in MaxNLocator(nbins=3).tick_values(er[0], er[-1]) if er[0] <= v <= er[-1]]
@@ -238,20 +291,49 @@ def _rainflow_node(res: PlotSource, j: int,
           for r in range(rows) for v in rt]
     ax.set_xticks([x for x, _ in xs], [t for _, t in xs])
     ax.set_yticks([y for y, _ in ys], [t for _, t in ys])
+    km = float(res.study.config["usage"]["target_km"])
+    fig.suptitle(f"node {res.loads[0].nodes[j]}: rainflow matrices, cycles for {km:,.0f} km "
+                 "(one colour scale, the same axes in every panel)", fontsize=10)
+    _save(fig, path)
+
+
+def _rainflow_figure(res: PlotSource, shape: tuple[int, int]) -> tuple[Any, ...]:
+    """The rainflow plot's figure without a node's numbers: the next nodes'
+    plots are drawn into it (every load's panel the same size at every node)."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import LogNorm
+
+    n = len(res.loads)
+    cols = min(4, n)
+    rows = (n + cols - 1) // cols
+    fig = _figure(2.8 * cols + 1.0, 2.5 * rows)
+    fig.subplots_adjust(left=0.07, right=0.88, bottom=0.1, top=0.86)
+    # every panel has the same axes: the panels as one image (a mosaic with
+    # gaps) on one pair of axes, ticked in each panel's own units; one axes
+    # per panel was most of the report's drawing time
+    nr, nm = shape
+    gx, gy = max(2, nm // 4), max(2, nr // 3)
+    ax = fig.add_subplot()
+    frames = []
+    for k, ld in enumerate(res.loads):
+        r, q = divmod(k, cols)
+        x0, y0 = q * (nm + gx), (rows - 1 - r) * (nr + gy)
+        frames.append([(x0, y0), (x0 + nm, y0), (x0 + nm, y0 + nr), (x0, y0 + nr), (x0, y0)])
+        ax.text(x0 + nm / 2, y0 + nr + 0.3, ld.name, ha="center", va="bottom", fontsize=8)
+    empty = np.full((rows * (nr + gy) - gy, cols * (nm + gx) - gx), np.nan)
+    im = ax.imshow(empty, origin="lower", aspect="auto", norm=LogNorm(vmin=1.0, vmax=10.0),
+                   cmap="viridis", interpolation="nearest",
+                   extent=(0, empty.shape[1], 0, empty.shape[0]))
+    ax.add_collection(LineCollection(frames, colors="0.6", linewidths=0.6))
+    ax.set_frame_on(False)
     ax.tick_params(labelsize=6, length=2)
     ax.set_xlabel("mean [g] (each column of panels)", fontsize=7)
     ax.set_ylabel("range [g] (each row of panels)", fontsize=7)
     cax = fig.add_axes((0.9, 0.15, 0.015, 0.65))
     cb = fig.colorbar(im, cax=cax)
-    cb.locator = LogLocator(base=10.0, numticks=8)
-    cb.formatter = LogFormatter(base=10.0, labelOnlyBase=True)
-    cb.minorticks_off()
     cb.ax.tick_params(labelsize=6)
     _title(cax, "cycles", fontsize=7)
-    km = float(res.study.config["usage"]["target_km"])
-    fig.suptitle(f"node {res.loads[0].nodes[j]}: rainflow matrices, cycles for {km:,.0f} km "
-                 "(one colour scale, the same axes in every panel)", fontsize=10)
-    _save(fig, path)
+    return shape, fig, ax, im, cb, (rows, cols, gx, gy)
 
 
 def _participation(res: PlotSource, path: Path) -> None:
@@ -363,7 +445,6 @@ def _damage_panel(res: PlotSource, ax: Any, series: list[tuple[str, np.ndarray]]
     beta = res.study.config["damage"]["beta"]
     unit = res.study.config["damage"]["unit"]
     ax.set_ylabel(f"pseudo-damage [({unit})^{beta:g}]")
-    ax.grid(True, axis="y", which="both", lw=0.3)
     return handles
 
 
@@ -426,7 +507,6 @@ def _shaker_drive(res: PlotSource, path: Path) -> None:
         _title(ax2, f"{group}: drive PSDs (Welch) against the profiles (dashed)", fontsize=8)
         ax2.tick_params(labelsize=6)
         ax2.legend(fontsize=6, loc="lower left")
-        ax2.grid(True, which="both", lw=0.3)
     if not loads:
         ax = fig.add_subplot()
         ax.text(0.5, 0.5, "no simulated shaker drive (measured shaker loads)", ha="center")
@@ -435,8 +515,6 @@ def _shaker_drive(res: PlotSource, path: Path) -> None:
 
 
 def _fds(res: PlotSource, path: Path) -> None:
-    from matplotlib.ticker import NullLocator
-
     t = res.tables["fds"]
     nodes = list(dict.fromkeys(t["node"].to_list()))
     tests = list(dict.fromkeys(t["test"].to_list()))
@@ -467,11 +545,8 @@ def _fds(res: PlotSource, path: Path) -> None:
             ax2.loglog(g["f0_hz"], g["test_over_mission"], "o-", ms=2.5, color=c, lw=0.9, label=test)
         ax2.axhline(1.0, color="k", lw=0.8)
         for a in (ax, ax2):
-            _log_ticks(a)
-            # the FDS spans some 16 decades: no minor ticks on y (each tick
-            # is several artists; they were most of the drawing time)
-            a.yaxis.set_minor_locator(NullLocator())
-            a.grid(True, which="major", lw=0.3)
+            _log_ticks(a, "x")
+            _log_ticks(a, "y", minor_grid=False)  # the FDS spans some 16 decades
             a.tick_params(labelsize=7)
             a.label_outer()
         _title(ax, f"node {node}", fontsize=9)
@@ -504,7 +579,6 @@ def _tailored_plot(res: PlotSource, path: Path) -> None:
             seen.add(ld.name)
             ax.loglog(prof.freq_hz, prof.psd, ":", lw=1.1, label=f"{ld.name} ({prof.name})")
     _log_ticks(ax)
-    ax.grid(True, which="both", lw=0.3)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("PSD [g^2/Hz]")
     _title(ax, "the tailored test against the shaker profiles (table input)", fontsize=10)
@@ -538,18 +612,6 @@ def plan(res: ResultLike, *, with_data: bool = True) -> list[tuple[str, str, Cal
     if "tailored" in res.tables and res.tables["tailored"].height:
         out.append(("tailored.png", PLOTS["tailored.png"], partial(_tailored_plot, light)))
     return out
-
-
-#: Plots whose drawing needs scipy.signal (the Welch PSDs): drawn last, so
-#: the main process, which takes the plots from the front, rarely imports it
-#: (the plot worker has, while warming up).
-_WELCH = ("psd_", "shaker_drive")
-
-
-def drawing_order(jobs: list[tuple[str, str, Callable[[Path], None]]]
-                  ) -> list[tuple[str, str, Callable[[Path], None]]]:
-    """The jobs in the order to draw them (the report keeps the plan's)."""
-    return sorted(jobs, key=lambda job: job[0].startswith(_WELCH))
 
 
 def plot_names(res: ResultLike) -> list[str]:

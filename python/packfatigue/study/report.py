@@ -21,7 +21,7 @@ import polars as pl
 from .._version import __version__
 from .axes import reference_group, study_axes
 from .plot_worker import draw_shared
-from .plots import PLOTS, drawing_order, plan, plot_names
+from .plots import PLOTS, forget_figures, plan, plot_names
 from .progress import Progress
 from .reference_study import NOTES, compare, is_comparable
 from .spec import ResultLike
@@ -335,7 +335,10 @@ def write_report(res: ResultLike, out: Path) -> Path:
     pdir.mkdir(exist_ok=True)
     jobs = plan(res)
     # shared with a second process where the machine has the cores (plot_worker)
-    draw_shared(drawing_order(jobs), pdir, Progress(res.progress).iter)
+    try:
+        draw_shared(jobs, pdir, Progress(res.progress).iter)
+    finally:
+        forget_figures()
     figs = [(name, caption) for name, caption, _ in jobs]
     cfg = res.study.config
     parts = [f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"
