@@ -94,7 +94,7 @@ def test_a_kept_figure_draws_what_a_new_one_draws(result, tmp_path):
         kinds.setdefault(name.split("_")[0], []).append((name, draw))
     kept = {k: v for k, v in kinds.items() if len(v) > 1}
     assert {"psd", "rainflow"} <= set(kept)
-    for kind, entries in kept.items():
+    for entries in kept.values():
         # drawn in turn, each after the others of its kind, once forwards, once backwards
         seq = {}
         for order in (entries, entries[::-1]):
