@@ -61,7 +61,8 @@ def test_two_processes_draw_the_same_report(result, serial, tmp_path, monkeypatc
     ["false"],  # never starts reading
     [sys.executable, "-c", "import sys; sys.stdin.buffer.read(); sys.exit(3)"],  # reads, then fails
     # claims the last plot and dies without drawing it
-    [sys.executable, "-c", "import os, pickle, sys; jobs, pdir = pickle.loads(sys.stdin.buffer.read()); "
+    [sys.executable, "-c", "import os, pickle, sys; path, pdir, _ = pickle.load(sys.stdin.buffer); "
+     "jobs = pickle.loads(path.read_bytes()); "
      "os.close(os.open(pdir / ('.claim-' + jobs[-1][0]), os.O_CREAT | os.O_EXCL | os.O_WRONLY)); "
      "sys.exit(1)"],
 ])
@@ -107,3 +108,45 @@ def test_a_kept_figure_draws_what_a_new_one_draws(result, tmp_path):
             draw(tmp_path / name)
             assert seq[name] == {(tmp_path / name).read_bytes()}, name
     plots.forget_figures()
+
+
+@pytest.mark.parametrize("command", [
+    None,  # the real worker: it draws the loads' plots while the study runs
+    # takes the first batch (the loads' plots), claims its first plot and dies
+    [sys.executable, "-c", "import os, pickle, sys; path, pdir, _ = pickle.load(sys.stdin.buffer); "
+     "jobs = pickle.loads(path.read_bytes()); "
+     "os.close(os.open(pdir / ('.claim-' + jobs[0][0]), os.O_CREAT | os.O_EXCL | os.O_WRONLY)); "
+     "sys.exit(1)"],
+])
+def test_plots_of_the_loads_drawn_during_the_run(serial, tmp_path, monkeypatch, command):
+    """A prestarted worker gets the loads' plots when `Study.run` has
+    simulated them; the report is the same bytes as one process's, and
+    nothing is left in the worker's folder or the report's."""
+    monkeypatch.setenv(plot_worker.ENV, "1")
+    if command is not None:
+        monkeypatch.setattr(plot_worker, "COMMAND", command)
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    monkeypatch.setattr("tempfile.tempdir", str(scratch))
+    plot_worker.prestart()
+    try:
+        res = Study.from_text(SMALL).run()
+        assert plot_worker._SHARED is not None and len(plot_worker._SHARED._early) >= 4
+        d = res.write(tmp_path / "out")
+    finally:
+        plot_worker.discard()
+    assert _digests(d) == serial
+    assert not list(scratch.iterdir())  # the worker's folder removed
+    assert sorted(p.name for p in (d / "plots").iterdir()) == sorted(serial)  # no claims, no job files
+
+
+def test_a_run_that_fails_after_the_offer_leaves_nothing(tmp_path, monkeypatch):
+    monkeypatch.setenv(plot_worker.ENV, "1")
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    monkeypatch.setattr("tempfile.tempdir", str(scratch))
+    plot_worker.prestart()
+    Study.from_text(SMALL).run()  # offered; then the run is abandoned (as the CLI does on an error)
+    assert list(scratch.iterdir())
+    plot_worker.discard()
+    assert not list(scratch.iterdir())

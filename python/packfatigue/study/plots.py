@@ -16,7 +16,7 @@ g^2/Hz (the units of test standards); the tables stay SI.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
@@ -28,10 +28,12 @@ import polars as pl
 from ..fatigue import rainflow_matrix
 from ..signals import stats
 from ..units import G
+from . import plot_style as style
 from .axes import AXIS_WORDS, reference_tests, study_axes
+from .plot_style import forget_figures
 from .spec import ResultLike
 
-__all__ = ["PLOTS", "PlotSource", "plan", "plot_names", "forget_figures"]
+__all__ = ["PLOTS", "PlotSource", "plan", "plan_of_loads", "plot_names", "forget_figures"]
 
 #: Plot file names (without node suffix) and what they show.
 PLOTS: dict[str, str] = {
@@ -91,90 +93,6 @@ def _light(res: ResultLike) -> _Light:
     return _Light(_LightStudy(res.study.config), loads, dict(res.tables))
 
 
-def _figure(w: float = 8.0, h: float = 4.5) -> Any:
-    from matplotlib.figure import Figure
-
-    # no layout engine: a fixed layout draws several times faster
-    fig = Figure(figsize=(w, h), dpi=90)
-    fig.subplots_adjust(left=0.11, right=0.97, bottom=0.11, top=0.9, wspace=0.45, hspace=0.75)
-    return fig
-
-
-def _title(ax: Any, text: str, **kw: Any) -> None:
-    # a title at a given height: matplotlib then skips placing it above the
-    # tick labels, which measured every tick label's box (a third of the time)
-    ax.set_title(text, y=1.0, **kw)
-
-
-def _log_ticks(ax: Any, which: str = "xy", *, minor_grid: bool = True) -> None:
-    """Ticks and grid of a log axis: labels at the decades in plain text (no
-    mathtext to typeset), a major grid line at each, and with ``minor_grid``
-    minor grid lines at 2 and 5 drawn as one artist (`_MinorLogGrid`) instead
-    of minor ticks: each tick is five artists, and the ticks were most of the
-    report's drawing time."""
-    from matplotlib.ticker import LogFormatter, LogLocator, NullLocator
-
-    for name in which:
-        axis = ax.xaxis if name == "x" else ax.yaxis
-        axis.set_major_locator(LogLocator(base=10.0, numticks=8))
-        axis.set_major_formatter(LogFormatter(base=10.0, labelOnlyBase=True))
-        axis.set_minor_locator(NullLocator())
-        if minor_grid:
-            ax.add_artist(_minor_log_grid(ax, name))
-    ax.grid(True, which="major", axis="both" if which == "xy" else which, lw=0.3)
-
-
-def _minor_log_grid(ax: Any, name: str) -> Any:
-    """Grid lines at 2 and 5 times each decade of the ``name`` axis of
-    ``ax``, as one line collection placed when the axes are drawn (so at the
-    limits they have then), styled as the major grid."""
-    import matplotlib
-    from matplotlib.collections import LineCollection
-
-    class _MinorLogGrid(LineCollection):
-        def draw(self, renderer: Any) -> None:
-            lo, hi = sorted(ax.get_xlim() if name == "x" else ax.get_ylim())
-            if lo > 0 and np.isfinite(hi):
-                decades = np.arange(np.floor(np.log10(lo)), np.ceil(np.log10(hi)) + 1)
-                at = (np.array([2.0, 5.0])[:, None] * 10.0**decades).ravel()
-                at = np.sort(at[(at >= lo) & (at <= hi)])
-                self.set_segments([[(v, 0.0), (v, 1.0)] if name == "x" else [(0.0, v), (1.0, v)]
-                                   for v in at])
-                super().draw(renderer)
-
-    rc = matplotlib.rcParams
-    return _MinorLogGrid(
-        [], colors=rc["grid.color"], linewidths=0.3, linestyles=rc["grid.linestyle"],
-        alpha=rc["grid.alpha"], zorder=1.5,  # below the lines (2), as the gridlines are
-        transform=ax.get_xaxis_transform() if name == "x" else ax.get_yaxis_transform())
-
-
-def _save(fig: Any, path: Path) -> None:
-    # light PNG compression: encoding at the default level took a third of the time
-    fig.savefig(path, format="png", metadata={"Software": None}, pil_kwargs={"compress_level": 1})
-
-
-#: Figures a process keeps to draw the next node's plot of the same kind
-#: into (axes, ticks and legend made once), with the result they belong to;
-#: `forget_figures` empties it when a report's plots are drawn.
-_KEPT: dict[str, tuple[Any, Any]] = {}
-
-
-def forget_figures() -> None:
-    """Drop the figures kept for the next node's plots."""
-    _KEPT.clear()
-
-
-def _colors(n: int) -> list[Any]:
-    """``n`` colours told apart: tab10, or tab20 for more than ten series
-    (tab10 repeated would give two loads one colour)."""
-    import matplotlib
-
-    k = 10 if n <= 10 else 20
-    cmap = matplotlib.colormaps[f"tab{k}"]
-    return [cmap(i % k) for i in range(n)]
-
-
 # ------------------------------------------------------------ the numbers
 def _signals(res: ResultLike, j: int) -> list[tuple[np.ndarray, float]]:
     """Every load's vertical acceleration at node ``j`` [g], with its rate."""
@@ -210,10 +128,10 @@ def _rainflow_matrices(res: ResultLike, j: int) -> tuple[list[np.ndarray], np.nd
 def _psd_node(res: PlotSource, j: int, signals: list[tuple[np.ndarray, float]],
               path: Path) -> None:
     psds = _psds(signals, float(res.study.config["report"]["psd_resolution_hz"]))
-    kept = _KEPT.get("psd")
+    kept = style.KEPT.get("psd")
     if kept is None or kept[0] is not res:
         kept = (res, _psd_figure(res, psds))
-        _KEPT["psd"] = kept
+        style.KEPT["psd"] = kept
     fig = kept[1]
     ax = fig.axes[0]
     top = 0.0
@@ -230,18 +148,18 @@ def _psd_node(res: PlotSource, j: int, signals: list[tuple[np.ndarray, float]],
     ax.set_xlim(1.0, None)
     if top > 0:
         ax.set_ylim(top * 10.0**-PSD_DECADES, top * 3.0)
-    _title(ax, f"node {res.loads[0].nodes[j]}: PSD of the acceleration each load is counted by "
+    style.title(ax, f"node {res.loads[0].nodes[j]}: PSD of the acceleration each load is counted by "
                  f"({PSD_DECADES:g} decades shown)", fontsize=10)
-    _save(fig, path)
+    style.save(fig, path)
 
 
 def _psd_figure(res: PlotSource, psds: list[tuple[np.ndarray, np.ndarray]]) -> Any:
     """The PSD plot's figure, its lines holding the first node's data: the
     next nodes' plots are drawn into it (their ticks and legend made once)."""
-    fig = _figure(9.6, 4.5)
+    fig = style.figure(9.6, 4.5)
     fig.subplots_adjust(right=0.74)
     ax = fig.add_subplot()
-    for ld, (f, p), c in zip(res.loads, psds, _colors(len(res.loads))):
+    for ld, (f, p), c in zip(res.loads, psds, style.colors(len(res.loads))):
         ls = "--" if ld.kind == "shaker" else "-"
         ax.loglog(f[1:], np.maximum(p[1:], 1e-30), ls, color=c, lw=1.0, label=ld.name)
     for ld in res.loads:
@@ -249,7 +167,7 @@ def _psd_figure(res: PlotSource, psds: list[tuple[np.ndarray, np.ndarray]]) -> A
         if prof is not None:
             ax.loglog(prof.freq_hz, prof.psd, "k:", lw=1.2, label=f"{prof.name} (table input)")
             break
-    _log_ticks(ax)
+    style.log_ticks(ax)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("PSD [g^2/Hz]")
     # beside the axes, placed once: "best" searched every line's points (a
@@ -264,10 +182,10 @@ def _rainflow_node(res: PlotSource, j: int,
     from matplotlib.ticker import LogFormatter, LogLocator, MaxNLocator
 
     counts, er, em = data
-    kept = _KEPT.get("rainflow")
+    kept = style.KEPT.get("rainflow")
     if kept is None or kept[0] is not res or kept[1][0] != counts[0].shape:
         kept = (res, _rainflow_figure(res, counts[0].shape if counts else (1, 1)))
-        _KEPT["rainflow"] = kept
+        style.KEPT["rainflow"] = kept
     (nr, nm), fig, ax, im, cb, (rows, cols, gx, gy) = kept[1]
     pos = [c[c > 0] for c in counts]
     vmax = max((float(p.max()) for p in pos if p.size), default=1.0)
@@ -294,7 +212,7 @@ def _rainflow_node(res: PlotSource, j: int,
     km = float(res.study.config["usage"]["target_km"])
     fig.suptitle(f"node {res.loads[0].nodes[j]}: rainflow matrices, cycles for {km:,.0f} km "
                  "(one colour scale, the same axes in every panel)", fontsize=10)
-    _save(fig, path)
+    style.save(fig, path)
 
 
 def _rainflow_figure(res: PlotSource, shape: tuple[int, int]) -> tuple[Any, ...]:
@@ -306,7 +224,7 @@ def _rainflow_figure(res: PlotSource, shape: tuple[int, int]) -> tuple[Any, ...]
     n = len(res.loads)
     cols = min(4, n)
     rows = (n + cols - 1) // cols
-    fig = _figure(2.8 * cols + 1.0, 2.5 * rows)
+    fig = style.figure(2.8 * cols + 1.0, 2.5 * rows)
     fig.subplots_adjust(left=0.07, right=0.88, bottom=0.1, top=0.86)
     # every panel has the same axes: the panels as one image (a mosaic with
     # gaps) on one pair of axes, ticked in each panel's own units; one axes
@@ -332,19 +250,19 @@ def _rainflow_figure(res: PlotSource, shape: tuple[int, int]) -> tuple[Any, ...]
     cax = fig.add_axes((0.9, 0.15, 0.015, 0.65))
     cb = fig.colorbar(im, cax=cax)
     cb.ax.tick_params(labelsize=6)
-    _title(cax, "cycles", fontsize=7)
+    style.title(cax, "cycles", fontsize=7)
     return shape, fig, ax, im, cb, (rows, cols, gx, gy)
 
 
 def _participation(res: PlotSource, path: Path) -> None:
     loads = [ld for ld in res.loads if ld.modal is not None]
-    fig = _figure(9.0, 1.2 + 0.45 * max(1, len(loads)))
+    fig = style.figure(9.0, 1.2 + 0.45 * max(1, len(loads)))
     fig.subplots_adjust(left=0.22, right=0.9, bottom=0.25, top=0.8)
     ax = fig.add_subplot()
     if not loads:
         ax.text(0.5, 0.5, "no modal participation (measured loads only)", ha="center")
         ax.set_axis_off()
-        _save(fig, path)
+        style.save(fig, path)
         return
     freqs = sorted({round(float(f), 6) for ld in loads for f in np.asarray(ld.mode_frequencies_hz)})
     col = {f: i for i, f in enumerate(freqs)}
@@ -372,8 +290,8 @@ def _participation(res: PlotSource, path: Path) -> None:
     if notes:
         title += (f"\nno mode participates in the {len(notes)} shaker load(s): the battery is "
                   "tied to a rigid table and moves with it as a rigid body")
-    _title(ax, title, fontsize=8)
-    _save(fig, path)
+    style.title(ax, title, fontsize=8)
+    style.save(fig, path)
 
 
 def _damage(res: PlotSource, path: Path) -> None:
@@ -382,11 +300,11 @@ def _damage(res: PlotSource, path: Path) -> None:
     every panel, and one legend holds every panel's series."""
     axes = study_axes(res.study.config)
     refs = reference_tests(res.study.config)
-    fig = _figure(9.0, 4.5 if len(axes) == 1 else 3.4 * len(axes))
+    fig = style.figure(9.0, 4.5 if len(axes) == 1 else 3.4 * len(axes))
     panels = [fig.add_subplot(len(axes), 1, k + 1) for k in range(len(axes))]
     series = [_damage_series(res, axis, refs.get(axis)) for axis in axes]
     names = list(dict.fromkeys(name for ss in series for name, _ in ss))
-    colour = dict(zip(names, _colors(len(names))))
+    colour = dict(zip(names, style.colors(len(names))))
     handles: dict[str, Any] = {}
     for ax, axis, ss in zip(panels, axes, series):
         handles.update(_damage_panel(res, ax, ss, colour))
@@ -395,11 +313,11 @@ def _damage(res: PlotSource, path: Path) -> None:
                     fontsize=8, va="top")
     km = res.study.config["usage"]["target_km"]
     rows = -(-len(handles) // 6)
-    _title(panels[0], f"pseudo-damage per load and node for {km:,.0f} km", pad=14 + 11 * rows)
+    style.title(panels[0], f"pseudo-damage per load and node for {km:,.0f} km", pad=14 + 11 * rows)
     panels[0].legend(list(handles.values()), list(handles), fontsize=6.5, ncol=min(6, len(handles)),
                      loc="lower center", bbox_to_anchor=(0.5, 1.04))
     fig.subplots_adjust(top=0.78 if len(axes) == 1 else 0.86, left=0.1)
-    _save(fig, path)
+    style.save(fig, path)
 
 
 def _damage_series(res: PlotSource, axis: str, ref: str | None) -> list[tuple[str, np.ndarray]]:
@@ -438,7 +356,7 @@ def _damage_panel(res: PlotSource, ax: Any, series: list[tuple[str, np.ndarray]]
     top = max(float(np.max(v)) for _, v in series)
     if top > 0:
         ax.set_ylim(top * 1e-7, top * 5)  # loads 7 decades below the largest are noise
-    _log_ticks(ax, "y")
+    style.log_ticks(ax, "y")
     ax.set_xticks(x)
     ax.set_xticklabels([str(n) for n in nodes])
     ax.set_xlabel("node")
@@ -451,20 +369,20 @@ def _damage_panel(res: PlotSource, ax: Any, series: list[tuple[str, np.ndarray]]
 def _roads(res: PlotSource, path: Path) -> None:
     loads = [ld for ld in res.loads if ld.kind == "road" and "x_m" in ld.excitation]
     n = max(1, len(loads))
-    fig = _figure(8.0, 1.8 * n)
+    fig = style.figure(8.0, 1.8 * n)
     for k, ld in enumerate(loads):
         ax = fig.add_subplot(n, 1, k + 1)
         x, z = ld.excitation["x_m"], ld.excitation["z_m"]
         ax.plot(x, 1e3 * z[0], lw=0.7, label="left track")
         ax.plot(x, 1e3 * z[1], lw=0.7, alpha=0.8, label="right track")
         ax.set_ylabel("height [mm]", fontsize=7)
-        _title(ax, ld.name, fontsize=8)
+        style.title(ax, ld.name, fontsize=8)
         ax.tick_params(labelsize=6)
         if k == 0:
             ax.legend(fontsize=6, loc="upper right")
     if loads:
         fig.axes[-1].set_xlabel("distance along the road [m]")
-    _save(fig, path)
+    style.save(fig, path)
 
 
 def _shaker_drive(res: PlotSource, path: Path) -> None:
@@ -478,8 +396,8 @@ def _shaker_drive(res: PlotSource, path: Path) -> None:
     for ld in loads:
         groups.setdefault(group_of.get(ld.test or "", ld.test or ld.name), []).append(ld)
     n = max(1, len(groups))
-    fig = _figure(9.0, 2.8 * n)
-    colors = _colors(max((len(g) for g in groups.values()), default=1))
+    fig = style.figure(9.0, 2.8 * n)
+    colors = style.colors(max((len(g) for g in groups.values()), default=1))
     for k, (group, lds) in enumerate(groups.items()):
         ax = fig.add_subplot(n, 2, 2 * k + 1)
         ax2 = fig.add_subplot(n, 2, 2 * k + 2)
@@ -498,20 +416,20 @@ def _shaker_drive(res: PlotSource, path: Path) -> None:
             ax2.set_xlim(1.0, ld.fs_hz / 2)
         ax.set_xlabel("time [s]", fontsize=7)
         ax.set_ylabel("table acceleration [g]", fontsize=7)
-        _title(ax, f"{group}: drives, first 0.25 s", fontsize=8)
+        style.title(ax, f"{group}: drives, first 0.25 s", fontsize=8)
         ax.tick_params(labelsize=6)
         ax2.set_ylim(top * 1e-4, top * 5)
-        _log_ticks(ax2)
+        style.log_ticks(ax2)
         ax2.set_xlabel("frequency [Hz]", fontsize=7)
         ax2.set_ylabel("PSD [g^2/Hz]", fontsize=7)
-        _title(ax2, f"{group}: drive PSDs (Welch) against the profiles (dashed)", fontsize=8)
+        style.title(ax2, f"{group}: drive PSDs (Welch) against the profiles (dashed)", fontsize=8)
         ax2.tick_params(labelsize=6)
         ax2.legend(fontsize=6, loc="lower left")
     if not loads:
         ax = fig.add_subplot()
         ax.text(0.5, 0.5, "no simulated shaker drive (measured shaker loads)", ha="center")
         ax.set_axis_off()
-    _save(fig, path)
+    style.save(fig, path)
 
 
 def _fds(res: PlotSource, path: Path) -> None:
@@ -519,9 +437,9 @@ def _fds(res: PlotSource, path: Path) -> None:
     nodes = list(dict.fromkeys(t["node"].to_list()))
     tests = list(dict.fromkeys(t["test"].to_list()))
     n = len(nodes)
-    fig = _figure(3.2 * n + 1.0, 5.6)
+    fig = style.figure(3.2 * n + 1.0, 5.6)
     fig.subplots_adjust(left=0.07, right=0.98, bottom=0.1, top=0.88, wspace=0.08, hspace=0.12)
-    colors = _colors(len(tests))
+    colors = style.colors(len(tests))
     # one row of FDS, one of ratios, each row on one y scale: tick labels on
     # the outer panels only (each label is several artists to draw)
     axes = fig.subplots(2, n, sharex=True, sharey="row", squeeze=False)
@@ -545,11 +463,11 @@ def _fds(res: PlotSource, path: Path) -> None:
             ax2.loglog(g["f0_hz"], g["test_over_mission"], "o-", ms=2.5, color=c, lw=0.9, label=test)
         ax2.axhline(1.0, color="k", lw=0.8)
         for a in (ax, ax2):
-            _log_ticks(a, "x")
-            _log_ticks(a, "y", minor_grid=False)  # the FDS spans some 16 decades
+            style.log_ticks(a, "x")
+            style.log_ticks(a, "y", minor_grid=False)  # the FDS spans some 16 decades
             a.tick_params(labelsize=7)
             a.label_outer()
-        _title(ax, f"node {node}", fontsize=9)
+        style.title(ax, f"node {node}", fontsize=9)
         ax2.set_xlabel("natural frequency f0 [Hz]", fontsize=8)
         if k == 0:
             ax.set_ylabel("FDS [m^b]", fontsize=8)
@@ -557,18 +475,18 @@ def _fds(res: PlotSource, path: Path) -> None:
             ax.legend(fontsize=6)
     fig.suptitle("fatigue damage spectra: the roads against each shaker test (along its axis)",
                  fontsize=10)
-    _save(fig, path)
+    style.save(fig, path)
 
 
 def _tailored_plot(res: PlotSource, path: Path) -> None:
     t = res.tables["tailored"]
-    fig = _figure()
+    fig = style.figure()
     ax = fig.add_subplot()
     if "axis" not in t.columns:
         t = t.with_columns(axis=pl.lit("z"))
     many = t["axis"].n_unique() > 1
     keys = t.select("duration_h", "axis").unique(maintain_order=True).rows()
-    for (h, axis), c in zip(keys, _colors(len(keys))):
+    for (h, axis), c in zip(keys, style.colors(len(keys))):
         g = t.filter((pl.col("duration_h") == h) & (pl.col("axis") == axis))
         ax.loglog(g["f0_hz"], g["psd_g2_per_hz"], "-", color=c, lw=1.6,
                   label=f"tailored, {h:g} h" + (f", along {axis}" if many else ""))
@@ -578,12 +496,12 @@ def _tailored_plot(res: PlotSource, path: Path) -> None:
         if prof is not None and ld.name not in seen:
             seen.add(ld.name)
             ax.loglog(prof.freq_hz, prof.psd, ":", lw=1.1, label=f"{ld.name} ({prof.name})")
-    _log_ticks(ax)
+    style.log_ticks(ax)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("PSD [g^2/Hz]")
-    _title(ax, "the tailored test against the shaker profiles (table input)", fontsize=10)
+    style.title(ax, "the tailored test against the shaker profiles (table input)", fontsize=10)
     ax.legend(fontsize=7)
-    _save(fig, path)
+    style.save(fig, path)
 
 
 # ------------------------------------------------------------ the plan
@@ -612,6 +530,19 @@ def plan(res: ResultLike, *, with_data: bool = True) -> list[tuple[str, str, Cal
     if "tailored" in res.tables and res.tables["tailored"].height:
         out.append(("tailored.png", PLOTS["tailored.png"], partial(_tailored_plot, light)))
     return out
+
+
+#: The plots drawn from the loads alone, before the tables exist (`plan_of_loads`).
+_OF_LOADS = ("psd_", "rainflow_", "participation.png", "roads.png", "shaker_drive.png")
+
+
+def plan_of_loads(config: Mapping[str, Any], loads: list[Any]
+                  ) -> list[tuple[str, str, Callable[[Path], None]]]:
+    """The jobs of `plan` that read the loads only, not the tables: drawn
+    by the plot worker while the rest of the study runs (the same plots as
+    `plan`'s jobs of the same names)."""
+    pending: Any = _Light(_LightStudy(dict(config)), list(loads), {})
+    return [job for job in plan(pending) if job[0].startswith(_OF_LOADS)]
 
 
 def plot_names(res: ResultLike) -> list[str]:

@@ -54,6 +54,7 @@ from . import config as schema
 from .config import DEFAULT_TOML
 from .errors import StudyConfigError
 from .multiaxial import multiaxial_tables
+from .plot_worker import offer_loads
 from .prepare import prepare
 from .progress import Progress, Timer
 from .result import StudyResult
@@ -226,6 +227,7 @@ class Study:
         with timer.stage("modes"):
             modes = solve_modes(self, prep)
         loads = study_loads(self, prep, modes, bar, timer)
+        offer_loads(self.config, loads)  # a report's plot worker draws their plots meanwhile
         with timer.stage("damage"):
             tables = build_tables(self, prep, modes, loads, bar)
         with timer.stage("spectra"):
