@@ -287,3 +287,25 @@ def test_a_lock_of_a_reused_pid_is_stale(study, tmp_path, capsys):
     lock_path(out).write_text(f"{os.getppid()} {socket.gethostname()} 1\n")
     assert _run(study, out) == 0
     assert not lock_path(out).exists()
+
+
+def test_the_console_command_ends_a_run_with_its_output_whole(study, tmp_path):
+    """``packfatigue run`` (the console entry point) ends its process without
+    the interpreter's teardown: everything it printed reaches a pipe, every
+    file is written, the exit status is the run's; a failed run exits 2 as
+    Python ends it."""
+    out = tmp_path / "out"
+    code = "import sys; from packfatigue.cli import console; sys.argv[1:] = sys.argv[2:]; console()"
+    env = dict(os.environ, PACKFATIGUE_PLOT_WORKERS="1")
+    done = subprocess.run([sys.executable, "-c", code, "packfatigue", "run", str(study), "--out",
+                           str(out), "--no-progress"], capture_output=True, text=True,
+                          timeout=600, env=env)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.rstrip().endswith(f"report: {out / 'report.html'}")
+    written = (out / "summary.txt").read_text().splitlines()
+    assert [ln for ln in written if not ln.startswith("stages")] == [
+        ln for ln in done.stdout.splitlines()[:len(written)] if not ln.startswith("stages")]
+    assert (out / "report.html").read_text().rstrip().endswith("</html>")
+    bad = subprocess.run([sys.executable, "-c", code, "packfatigue", "run", str(tmp_path / "none.toml")],
+                         capture_output=True, text=True, timeout=600)
+    assert bad.returncode == 2 and "error" in bad.stderr

@@ -18,6 +18,7 @@ input is an error message and exit status 2, never a traceback.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Callable, Sequence
 
@@ -301,6 +302,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         for n in NOTES:
             print(f"  - {n}")
     print(f"report: {out / 'report.html'}" if not args.no_report else f"tables: {out / 'tables'}")
+    global _DONE_WITHOUT_TEARDOWN
+    _DONE_WITHOUT_TEARDOWN = True  # every file written and closed, no worker left
     return 0
 
 
@@ -560,5 +563,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _quiet_broken_pipe()
 
 
+#: Set by a command whose work is all written and closed, and whose process
+#: may end at once (`console`).
+_DONE_WITHOUT_TEARDOWN = False
+
+
+def console() -> None:
+    """The ``packfatigue`` command: `main`, then, after ``packfatigue run``,
+    the process ends without the interpreter's teardown (freeing the
+    study's arrays and modules one by one took 0.08-0.13 s of the run); the
+    other commands (a sweep's cluster, for one) end as Python ends them."""
+    rc = main()
+    if _DONE_WITHOUT_TEARDOWN:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):  # a closed pipe: nothing more to say
+                pass
+        os._exit(rc)
+    sys.exit(rc)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    console()
