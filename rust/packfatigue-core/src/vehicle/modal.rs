@@ -161,7 +161,7 @@ impl ModalSteps {
     }
 
     /// `out = Phi xi` (the blocks).
-    #[inline]
+    #[inline(always)]
     pub(super) fn transition(&self, xi: &[f64], out: &mut [f64]) {
         let n2 = self.n2;
         let (a, rest) = xi.split_at(n2);

@@ -7,6 +7,7 @@ use super::corner::CornerLaw;
 use super::modal::{FeedbackGain, ModalSteps, Parts, CHUNK};
 use super::VehicleError;
 use crate::lti::foh_discretise;
+use crate::simd::Simd;
 
 /// Road inputs: `z_r` (4) then `z_r'` (4), FL, FR, RL, RR [m, m/s]. The
 /// input may hold more rows after them (external forces on the body, such
@@ -139,7 +140,7 @@ fn check_shape(what: &str, m: MatRef<'_, f64>, rows: usize, cols: usize) -> Resu
 
 /// `sum a_i b_i` with four accumulators (vectorises; a fixed order, so the
 /// same bits on every run).
-#[inline]
+#[inline(always)]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut s = [0.0f64; 4];
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
@@ -158,7 +159,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 /// `y += M v` for a column-major `M` of `y.len()` rows: one `axpy` per
 /// column (independent lanes, so it vectorises without reordering sums).
-#[inline]
+#[inline(always)]
 fn mat_vec_add(y: &mut [f64], m: &[f64], v: &[f64]) {
     for (col, &vj) in m.chunks_exact(y.len()).zip(v) {
         if vj != 0.0 {
@@ -317,6 +318,7 @@ impl NonlinearVehicle {
 
     /// The corner forces `f = F(y, u)` and the contact forces at the
     /// corner quantities `y` and the road `u`.
+    #[inline(always)]
     fn corner_forces(&self, y: &[f64; N_FEEDBACK], u: &[f64]) -> ([f64; N_CORNER_FORCES], [f64; 4]) {
         let mut f = [0.0; N_CORNER_FORCES];
         let mut contact = [0.0; 4];
@@ -331,6 +333,7 @@ impl NonlinearVehicle {
     }
 
     /// Solve `f = F(y0 + G f, u)` from the guess `f`; the iterations taken.
+    #[inline(always)]
     fn solve(
         &self,
         g: &FeedbackGain,
@@ -394,6 +397,17 @@ impl NonlinearVehicle {
     /// external inputs) from `x0` (zero when not given: the static
     /// equilibrium).
     pub fn run(&self, u: MatRef<'_, f64>, x0: Option<&[f64]>) -> Result<Response, VehicleError> {
+        self.run_with(Simd::chosen(), u, x0)
+    }
+
+    /// [`Self::run`] with the modal stepping's SIMD copy `simd` (every copy
+    /// gives the same bits; a test compares them).
+    pub(crate) fn run_with(
+        &self,
+        simd: Simd,
+        u: MatRef<'_, f64>,
+        x0: Option<&[f64]>,
+    ) -> Result<Response, VehicleError> {
         check_shape("the road input", u, self.ni, u.ncols())?;
         check_finite("the road input", u)?;
         let n = u.ncols();
@@ -427,7 +441,7 @@ impl NonlinearVehicle {
         }
         let ds = match &self.steps {
             Steps::Modal(ms) => {
-                self.run_modal(ms, u, &x, &mut out)?;
+                self.run_modal_chosen(simd, ms, u, &x, &mut out)?;
                 return Ok(out);
             }
             Steps::Full(ds) => ds,
@@ -481,6 +495,38 @@ impl NonlinearVehicle {
 
     /// [`Self::run`] in the complex modes (module `modal`): the same
     /// recursion with the transition in 2x2 blocks.
+    /// [`Self::run_modal`] compiled for the SIMD copy `simd`: its products
+    /// are independent lanes and fixed-order sums (no fused multiply-add:
+    /// Rust never contracts), so every copy gives the same bits.
+    fn run_modal_chosen(
+        &self,
+        simd: Simd,
+        ms: &ModalSteps,
+        u: MatRef<'_, f64>,
+        x0: &[f64],
+        out: &mut Response,
+    ) -> Result<(), VehicleError> {
+        #[cfg(target_arch = "x86_64")]
+        if simd.has_avx2() && simd.runs_here() {
+            // SAFETY: this CPU runs AVX2 and FMA (`runs_here`).
+            return unsafe { self.run_modal_avx2(ms, u, x0, out) };
+        }
+        self.run_modal(ms, u, x0, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn run_modal_avx2(
+        &self,
+        ms: &ModalSteps,
+        u: MatRef<'_, f64>,
+        x0: &[f64],
+        out: &mut Response,
+    ) -> Result<(), VehicleError> {
+        self.run_modal(ms, u, x0, out)
+    }
+
+    #[inline(always)]
     fn run_modal(
         &self,
         ms: &ModalSteps,

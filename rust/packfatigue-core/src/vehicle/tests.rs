@@ -411,3 +411,22 @@ fn a_defective_system_is_stepped_with_the_full_matrices() {
     let r = v.run(bump(0.01, 0.3, 1000.0, 500).as_ref(), None).unwrap();
     assert!(r.states.iter().all(|s| s.is_finite()));
 }
+
+#[test]
+fn every_simd_copy_of_the_modal_stepping_gives_the_same_bits() {
+    let qc = quarter_car();
+    let fs = 1000.0;
+    let x0 = [0.002, -0.001, 0.05, 0.0];
+    let v = vehicle(&qc, law(true, true), 1.0 / fs, 2);
+    assert_eq!(v.method(), "complex-modal");
+    let u = bump(0.08, 0.6, fs, 2100);
+    let portable = v
+        .run_with(crate::simd::Simd::Portable, u.as_ref(), Some(&x0[..]))
+        .unwrap();
+    for simd in crate::simd::copies_to_test("the vehicle's modal stepping") {
+        let r = v.run_with(simd, u.as_ref(), Some(&x0[..])).unwrap();
+        assert_eq!(r.outputs, portable.outputs, "{simd}");
+        assert_eq!(r.states, portable.states, "{simd}");
+        assert_eq!(r.forces, portable.forces, "{simd}");
+    }
+}
