@@ -264,12 +264,18 @@ def _side_by_side(table) -> str:
 def _cmd_run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .study import Study, StudyError, plot_worker
-    from .study.result import check_writable, output_lock
+    from .study import plot_worker  # the standard library only
+
+    if not args.no_report:
+        plot_worker.prestart()  # its imports overlap this process's and the simulations
+    try:
+        from .study import Study, StudyError
+        from .study.result import check_writable, output_lock
+    except BaseException:
+        plot_worker.discard()
+        raise
 
     out = Path(args.out).expanduser().absolute()
-    if not args.no_report:
-        plot_worker.prestart()  # its imports overlap the simulations
     try:
         if args.study:
             study = Study.from_toml(args.study)

@@ -15,12 +15,27 @@ pseudo-damage for the same usage, from one configuration (TOML or dict).
 
 from __future__ import annotations
 
-from .config import DEFAULT_TOML
-from .errors import StudyConfigError, StudyError
-from .loads import Load
-from .result import StudyResult
-from .study import Study
-from .usage import repetitions_for_distance, shaker_repetitions
+import importlib
+from typing import TYPE_CHECKING, Any
+
+# The names are imported on first use (PEP 562, as the package root does):
+# `packfatigue run` starts its plot worker (`plot_worker`, standard library
+# only) before the study's modules, polars and numpy are imported, so the
+# worker's own imports overlap the command's.
+if TYPE_CHECKING:
+    from .config import DEFAULT_TOML
+    from .errors import StudyConfigError, StudyError
+    from .loads import Load
+    from .result import StudyResult
+    from .study import Study
+    from .usage import repetitions_for_distance, shaker_repetitions
+
+#: public name -> the submodule it comes from
+_HOME: dict[str, str] = {
+    "Study": ".study", "StudyResult": ".result", "StudyConfigError": ".errors",
+    "StudyError": ".errors", "Load": ".loads", "DEFAULT_TOML": ".config",
+    "repetitions_for_distance": ".usage", "shaker_repetitions": ".usage",
+}
 
 __all__ = [
     "Study",
@@ -32,3 +47,17 @@ __all__ = [
     "repetitions_for_distance",
     "shaker_repetitions",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """Import a public name on first use and keep it (PEP 562)."""
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(home, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
