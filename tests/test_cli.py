@@ -309,3 +309,17 @@ def test_the_console_command_ends_a_run_with_its_output_whole(study, tmp_path):
     bad = subprocess.run([sys.executable, "-c", code, "packfatigue", "run", str(tmp_path / "none.toml")],
                          capture_output=True, text=True, timeout=600)
     assert bad.returncode == 2 and "error" in bad.stderr
+
+
+def test_keep_freed_memory_sets_glibc_tunables_unless_the_user_did():
+    import platform
+
+    from packfatigue.cli import MALLOC_ENV, keep_freed_memory
+
+    env: dict[str, str] = {}
+    if platform.libc_ver()[0] != "glibc":
+        assert keep_freed_memory(env) is False and env == {}
+        return
+    assert keep_freed_memory(env) is True and env == MALLOC_ENV
+    mine = {"MALLOC_TRIM_THRESHOLD_": "0"}
+    assert keep_freed_memory(mine) is False and mine == {"MALLOC_TRIM_THRESHOLD_": "0"}

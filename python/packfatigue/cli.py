@@ -266,6 +266,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     from .study import plot_worker  # the standard library only
 
+    keep_freed_memory()  # before the run's arrays, and the plot worker's
     if not args.no_report:
         plot_worker.prestart()  # its imports overlap this process's and the simulations
     try:
@@ -515,6 +516,43 @@ def one_blas_thread(environ: dict[str, str] | None = None) -> bool:
     if "OPENBLAS_NUM_THREADS" in env or (environ is None and "numpy" in sys.modules):
         return False
     env["OPENBLAS_NUM_THREADS"] = "1"
+    return True
+
+
+#: glibc's malloc tunables `keep_freed_memory` sets (the environment
+#: variables, for the plot worker) or leaves to the user when any is set.
+MALLOC_ENV = {"MALLOC_MMAP_THRESHOLD_": str(32 << 20), "MALLOC_TRIM_THRESHOLD_": str(1 << 30)}
+
+
+def keep_freed_memory(environ: dict[str, str] | None = None) -> bool:
+    """Have glibc's malloc keep the memory a run frees for its next arrays
+    (blocks up to 32 MB from the heap, not mapped and unmapped each time;
+    the heap not trimmed below 1 GB): a run allocates and frees its
+    arrays (the roads' outputs, some 30 MB each) over and over, and every
+    fresh mapping is paid again in page faults, 0.1-0.15 s of system time
+    in ``packfatigue run``. Set in this process (``mallopt``) and for its
+    children (the environment), only on glibc and unless the user set any
+    ``MALLOC_*`` variable; the numbers do not change. True if set here.
+
+    >>> from packfatigue.cli import keep_freed_memory
+    >>> keep_freed_memory({"MALLOC_ARENA_MAX": "2"})
+    False
+    """
+    import platform
+
+    env = os.environ if environ is None else environ
+    if any(k.startswith("MALLOC_") for k in env) or platform.libc_ver()[0] != "glibc":
+        return False
+    env.update(MALLOC_ENV)
+    if environ is None:
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None)
+            libc.mallopt(-3, int(MALLOC_ENV["MALLOC_MMAP_THRESHOLD_"]))  # M_MMAP_THRESHOLD
+            libc.mallopt(-1, int(MALLOC_ENV["MALLOC_TRIM_THRESHOLD_"]))  # M_TRIM_THRESHOLD
+        except (OSError, AttributeError):  # no mallopt here: malloc as it was
+            pass
     return True
 
 
