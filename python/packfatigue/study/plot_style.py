@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["KEPT", "colors", "figure", "forget_figures", "log_ticks", "minor_log_grid", "save",
-           "title"]
+__all__ = ["KEPT", "colors", "figure", "forget_figures", "log_axes", "log_ticks", "minor_log_grid",
+           "save", "title"]
 
 
 def figure(w: float = 8.0, h: float = 4.5) -> Any:
@@ -33,6 +33,15 @@ def title(ax: Any, text: str, **kw: Any) -> None:
     # a title at a given height: matplotlib then skips placing it above the
     # tick labels, which measured every tick label's box (a third of the time)
     ax.set_title(text, y=1.0, **kw)
+
+
+def log_axes(ax: Any) -> Any:
+    """``ax`` on log scales, set once: ``loglog`` sets both scales again at
+    each line (with shared axes, on every sibling), a third of the FDS
+    plot's time."""
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    return ax
 
 
 def log_ticks(ax: Any, which: str = "xy", *, minor_grid: bool = True) -> None:

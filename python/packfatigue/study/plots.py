@@ -158,14 +158,14 @@ def _psd_figure(res: PlotSource, psds: list[tuple[np.ndarray, np.ndarray]]) -> A
     next nodes' plots are drawn into it (their ticks and legend made once)."""
     fig = style.figure(9.6, 4.5)
     fig.subplots_adjust(right=0.74)
-    ax = fig.add_subplot()
+    ax = style.log_axes(fig.add_subplot())
     for ld, (f, p), c in zip(res.loads, psds, style.colors(len(res.loads))):
         ls = "--" if ld.kind == "shaker" else "-"
-        ax.loglog(f[1:], np.maximum(p[1:], 1e-30), ls, color=c, lw=1.0, label=ld.name)
+        ax.plot(f[1:], np.maximum(p[1:], 1e-30), ls, color=c, lw=1.0, label=ld.name)
     for ld in res.loads:
         prof = ld.excitation.get("profile")
         if prof is not None:
-            ax.loglog(prof.freq_hz, prof.psd, "k:", lw=1.2, label=f"{prof.name} (table input)")
+            ax.plot(prof.freq_hz, prof.psd, "k:", lw=1.2, label=f"{prof.name} (table input)")
             break
     style.log_ticks(ax)
     ax.set_xlabel("frequency [Hz]")
@@ -342,20 +342,31 @@ def _damage_series(res: PlotSource, axis: str, ref: str | None) -> list[tuple[st
 
 def _damage_panel(res: PlotSource, ax: Any, series: list[tuple[str, np.ndarray]],
                   colour: dict[str, Any]) -> dict[str, Any]:
-    """Draw one axis's bars; their legend handles by name."""
+    """Draw one axis's bars, one collection of rectangles per series (a
+    patch per bar, each widening the limits, was a fifth of the plot's
+    time); their legend handles by name."""
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Patch
+
     nodes = res.tables["loads"]["node"].unique(maintain_order=True).to_list()
     handles = {}
     w = 0.8 / len(series)
     x = np.arange(len(nodes))
-    for k, (name, v) in enumerate(series):
-        hatch = "//" if name.endswith(" total") else None
-        handles[name] = ax.bar(x + (k - (len(series) - 1) / 2) * w, np.maximum(v, 1e-300), w,
-                               label=name, color=colour[name], hatch=hatch,
-                               edgecolor="k" if hatch else None, lw=0.4)
     ax.set_yscale("log")
     top = max(float(np.max(v)) for _, v in series)
-    if top > 0:
-        ax.set_ylim(top * 1e-7, top * 5)  # loads 7 decades below the largest are noise
+    floor = top * 1e-7 if top > 0 else 1e-300  # loads 7 decades below the largest are noise
+    for k, (name, v) in enumerate(series):
+        hatch = "//" if name.endswith(" total") else None
+        left = x + (k - (len(series) - 1) / 2) * w - w / 2
+        height = np.maximum(v, floor)
+        bars = [[(a, floor), (a, h), (a + w, h), (a + w, floor)] for a, h in zip(left, height)]
+        edge = "k" if hatch else "none"
+        ax.add_collection(PolyCollection(bars, facecolors=[colour[name]], edgecolors=edge,
+                                         linewidths=0.4, hatch=hatch, zorder=2), autolim=False)
+        handles[name] = Patch(facecolor=colour[name], edgecolor=edge, hatch=hatch, lw=0.4,
+                              label=name)
+    ax.set_xlim(-0.5, len(nodes) - 0.5)
+    ax.set_ylim(floor, top * 5 if top > 0 else 1.0)
     style.log_ticks(ax, "y")
     ax.set_xticks(x)
     ax.set_xticklabels([str(n) for n in nodes])
@@ -400,7 +411,7 @@ def _shaker_drive(res: PlotSource, path: Path) -> None:
     colors = style.colors(max((len(g) for g in groups.values()), default=1))
     for k, (group, lds) in enumerate(groups.items()):
         ax = fig.add_subplot(n, 2, 2 * k + 1)
-        ax2 = fig.add_subplot(n, 2, 2 * k + 2)
+        ax2 = style.log_axes(fig.add_subplot(n, 2, 2 * k + 2))
         top = 0.0
         for c, ld in enumerate(lds):
             a = ld.excitation["drive_m_per_s2"] / G
@@ -409,9 +420,9 @@ def _shaker_drive(res: PlotSource, path: Path) -> None:
             label = ld.name if len(lds) == 1 else ld.name[len(group):].lstrip("/") or ld.name
             ax.plot(t[m], a[m], lw=0.6, color=colors[c], label=label)
             f, p = stats.welch_psd(a, ld.fs_hz, resolution_hz=1.0)
-            ax2.loglog(f[1:], np.maximum(p[1:], 1e-30), lw=0.7, color=colors[c], label=label)
+            ax2.plot(f[1:], np.maximum(p[1:], 1e-30), lw=0.7, color=colors[c], label=label)
             prof = ld.excitation["profile"]
-            ax2.loglog(prof.freq_hz, prof.psd, "--", color="k", lw=0.9)
+            ax2.plot(prof.freq_hz, prof.psd, "--", color="k", lw=0.9)
             top = max(top, float(np.max(prof.psd)))
             ax2.set_xlim(1.0, ld.fs_hz / 2)
         ax.set_xlabel("time [s]", fontsize=7)
@@ -443,6 +454,8 @@ def _fds(res: PlotSource, path: Path) -> None:
     # one row of FDS, one of ratios, each row on one y scale: tick labels on
     # the outer panels only (each label is several artists to draw)
     axes = fig.subplots(2, n, sharex=True, sharey="row", squeeze=False)
+    for a in axes.flat:
+        style.log_axes(a)
     for k, node in enumerate(nodes):
         tn = t.filter(pl.col("node") == node)
         ax, ax2 = axes[0, k], axes[1, k]
@@ -452,15 +465,15 @@ def _fds(res: PlotSource, path: Path) -> None:
                      else ["z"]):  # the roads along each axis a test drives
             first = tn.filter(pl.col("axis") == axis) if "axis" in tn.columns else tn
             first = first.filter(pl.col("test") == first["test"][0])
-            ax.loglog(first["f0_hz"], np.maximum(first["mission_fds"].to_numpy(), 1e-300),
+            ax.plot(first["f0_hz"], np.maximum(first["mission_fds"].to_numpy(), 1e-300),
                       "k" + styles[axis], lw=1.6,
                       label=f"roads along {axis}, target distance" if many else
                       "roads, target distance")
         for test, c in zip(tests, colors):
             g = tn.filter(pl.col("test") == test)
-            ax.loglog(g["f0_hz"], np.maximum(g["test_fds"].to_numpy(), 1e-300), "--", color=c,
+            ax.plot(g["f0_hz"], np.maximum(g["test_fds"].to_numpy(), 1e-300), "--", color=c,
                       lw=1.1, label=f"{test}, its duration")
-            ax2.loglog(g["f0_hz"], g["test_over_mission"], "o-", ms=2.5, color=c, lw=0.9, label=test)
+            ax2.plot(g["f0_hz"], g["test_over_mission"], "o-", ms=2.5, color=c, lw=0.9, label=test)
         ax2.axhline(1.0, color="k", lw=0.8)
         for a in (ax, ax2):
             style.log_ticks(a, "x")
@@ -481,21 +494,21 @@ def _fds(res: PlotSource, path: Path) -> None:
 def _tailored_plot(res: PlotSource, path: Path) -> None:
     t = res.tables["tailored"]
     fig = style.figure()
-    ax = fig.add_subplot()
+    ax = style.log_axes(fig.add_subplot())
     if "axis" not in t.columns:
         t = t.with_columns(axis=pl.lit("z"))
     many = t["axis"].n_unique() > 1
     keys = t.select("duration_h", "axis").unique(maintain_order=True).rows()
     for (h, axis), c in zip(keys, style.colors(len(keys))):
         g = t.filter((pl.col("duration_h") == h) & (pl.col("axis") == axis))
-        ax.loglog(g["f0_hz"], g["psd_g2_per_hz"], "-", color=c, lw=1.6,
+        ax.plot(g["f0_hz"], g["psd_g2_per_hz"], "-", color=c, lw=1.6,
                   label=f"tailored, {h:g} h" + (f", along {axis}" if many else ""))
     seen = set()
     for ld in res.loads:
         prof = ld.excitation.get("profile")
         if prof is not None and ld.name not in seen:
             seen.add(ld.name)
-            ax.loglog(prof.freq_hz, prof.psd, ":", lw=1.1, label=f"{ld.name} ({prof.name})")
+            ax.plot(prof.freq_hz, prof.psd, ":", lw=1.1, label=f"{ld.name} ({prof.name})")
     style.log_ticks(ax)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("PSD [g^2/Hz]")
