@@ -150,3 +150,17 @@ def test_a_run_that_fails_after_the_offer_leaves_nothing(tmp_path, monkeypatch):
     assert list(scratch.iterdir())
     plot_worker.discard()
     assert not list(scratch.iterdir())
+
+
+def test_the_callers_matplotlib_settings_are_restored(result, serial, tmp_path):
+    """The report draws with its own settings (`plot_style.RC`) and gives
+    the caller's back: a user's own figures after a report look as before."""
+    import matplotlib
+
+    from packfatigue.study.plot_style import RC
+
+    before = {k: matplotlib.rcParams[k] for k in RC}
+    assert before != RC  # matplotlib's defaults: the report's differ
+    d = result.write(tmp_path / "out")
+    assert {k: matplotlib.rcParams[k] for k in RC} == before
+    assert _digests(d) == serial

@@ -252,9 +252,13 @@ def draw_shared(jobs: list[Job], pdir: Path, progress: Callable[[list[Any], str]
 def _serve() -> int:  # pragma: no cover - runs in the worker process
     import io
 
+    import matplotlib
     from matplotlib.figure import Figure
 
     from . import plots  # noqa: F401  (the modules the jobs' functions live in)
+    from .plot_style import RC
+
+    matplotlib.rcParams.update(RC)  # as the main process draws (`plot_style.drawing`)
 
     fig = Figure(figsize=(1, 1), dpi=50)  # the font cache and the Agg canvas, warmed
     fig.add_subplot().set_title("warm", y=1.0)

@@ -21,6 +21,7 @@ import polars as pl
 
 from .._version import __version__
 from .axes import reference_group, study_axes
+from .plot_style import drawing
 from .plot_worker import draw_shared
 from .plots import PLOTS, forget_figures, plan, plot_names
 from .progress import Progress
@@ -405,7 +406,8 @@ def write_report(res: ResultLike, out: Path) -> Path:
     collecting = gc.isenabled()
     gc.disable()  # the collector's passes over the figures' reference cycles: 7 % of the drawing
     try:
-        draw_shared(jobs, pdir, Progress(res.progress).iter)
+        with drawing():
+            draw_shared(jobs, pdir, Progress(res.progress).iter)
     finally:
         forget_figures()
         if collecting:
