@@ -314,7 +314,7 @@ def test_the_console_command_ends_a_run_with_its_output_whole(study, tmp_path):
 def test_keep_freed_memory_sets_glibc_tunables_unless_the_user_did():
     import platform
 
-    from packfatigue.cli import MALLOC_ENV, keep_freed_memory
+    from packfatigue._process import MALLOC_ENV, keep_freed_memory
 
     env: dict[str, str] = {}
     if platform.libc_ver()[0] != "glibc":

@@ -240,7 +240,7 @@ def test_text_the_locale_cannot_show_is_escaped(monkeypatch, capsys):
     buf = io.BytesIO()
     stream = io.TextIOWrapper(buf, encoding="ascii")
     monkeypatch.setattr(sys, "stdout", stream)
-    cli._any_locale()
+    cli.any_locale()
     print("beta \u03b2 = 5, 25 \u00b0C")  # was: UnicodeEncodeError, exit 2 after the work
     stream.flush()
     assert buf.getvalue() == b"beta \\u03b2 = 5, 25 \\xb0C\n"
