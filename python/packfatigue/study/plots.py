@@ -555,7 +555,15 @@ def plan_of_loads(config: Mapping[str, Any], loads: list[Any]
     by the plot worker while the rest of the study runs (the same plots as
     `plan`'s jobs of the same names)."""
     pending: Any = _Light(_LightStudy(dict(config)), list(loads), {})
-    return [job for job in plan(pending) if job[0].startswith(_OF_LOADS)]
+    jobs = [job for job in plan(pending) if job[0].startswith(_OF_LOADS)]
+    # the worker draws them in this order and the main process, once it has
+    # drawn the rest, takes them from the back: the long ones first, the
+    # nodes' plots (drawn into a kept figure, the shortest) last, so the two
+    # end close together
+    def kind(job: tuple[str, str, Callable[[Path], None]]) -> int:
+        return next(k for k, prefix in enumerate(_OF_LOADS) if job[0].startswith(prefix))
+
+    return sorted(jobs, key=lambda job: -kind(job))
 
 
 def plot_names(res: ResultLike) -> list[str]:
