@@ -205,3 +205,72 @@ def test_kept_counts_follow_the_accelerations_and_stay_in_the_process():
     assert other.cycle_ranges("half", 3).pseudo_damage(beta=3.0).tolist() == (8.0 * d).tolist()
     back = pickle.loads(pickle.dumps(other))
     assert back.counted == {} and back.cycle_ranges("half", 3).pseudo_damage(beta=3.0).tolist() == (8.0 * d).tolist()
+
+
+def _serial_flips(loads, shaker, beta, measure, residue):
+    """The flip search one node after another, each bisection step counting
+    every node at that node's midpoint: the slow, plain reference."""
+    from packfatigue.study.verdict import BETA_RANGE, _damage_at
+
+    roads = [ld for ld in loads if ld.kind == "road"]
+    sh = [ld for ld in loads if ld.kind == "shaker" and ld.test == shaker]
+
+    def log_ratio(b):
+        with np.errstate(divide="ignore"):
+            return (np.log(_damage_at(roads, b, measure, residue).sum(axis=0))
+                    - np.log(_damage_at(sh, b, measure, residue).sum(axis=0)))
+
+    grid = np.linspace(BETA_RANGE[0], BETA_RANGE[1], 23)
+    vals = np.vstack([log_ratio(float(b)) for b in grid])
+    out = []
+    for j in range(vals.shape[1]):
+        col = vals[:, j]
+        ok = np.isfinite(col)
+        cross = [k for k in range(len(grid) - 1)
+                 if ok[k] and ok[k + 1] and (col[k] == 0 or col[k] * col[k + 1] < 0)]
+        if not cross:
+            out.append(None)
+            continue
+        k = min(cross, key=lambda k: abs(0.5 * (grid[k] + grid[k + 1]) - beta))
+        lo, hi, flo = float(grid[k]), float(grid[k + 1]), float(col[k])
+        while hi - lo >= 1e-3:
+            mid = 0.5 * (lo + hi)
+            fm = float(log_ratio(mid)[j])
+            if (fm < 0) == (flo < 0):
+                lo, flo = mid, fm
+            else:
+                hi = mid
+        out.append(round(0.5 * (lo + hi), 3))
+    return out
+
+
+@pytest.mark.parametrize("measure", ["range", "amplitude"])
+def test_every_node_searched_at_once_is_each_node_searched_alone(measure):
+    """Random loads on five nodes, crossings at different betas (and a node
+    without one): the search of all nodes in one pass gives each node's
+    serial bisection's flip, exactly; and each channel's damage at its own
+    beta is `pseudo_damage` of that channel at that beta, to the bit."""
+    rng = np.random.default_rng(11)
+    tails = np.array([1.0, 1.6, 0.7, 2.4, 1.0])[:, None]  # a crossing of its own at each node
+
+    def load(name, kind, gauss, heavy, reps):
+        x = gauss * rng.standard_normal((5, 3000))
+        x += heavy * tails * rng.standard_t(2, size=(5, 3000))  # few large cycles
+        return Load(name=name, kind=kind, acceleration_m_per_s2=np.ascontiguousarray(x),
+                    fs_hz=100.0, repetitions=reps, nodes=(1, 2, 3, 4, 5))
+
+    # the roads: fewer blocks with large cycles; the shaker: many Gaussian
+    # blocks, so it wins at low beta and loses at high beta
+    loads = [load("r1", "road", 0.2, 1.0, 3), load("r2", "road", 0.5, 0.3, 2),
+             load("s", "shaker", 1.0, 0.0, 400)]
+    loads[2].acceleration_m_per_s2[4] *= 1e-3  # node 5: the shaker far below, no flip
+    got = flip_betas(loads, "s", 5.0, measure, "half")
+    assert got == _serial_flips(loads, "s", 5.0, measure, "half")
+    assert sum(g is not None for g in got) >= 3 and got[4] is None
+    c = loads[0].cycle_ranges("half", 40)
+    betas = np.array([1.5, 3.25, 5.0, 7.75, 11.0])
+    each = c.pseudo_damage_each(betas, measure=measure)
+    for j, b in enumerate(betas):
+        assert each[j] == c.pseudo_damage(beta=float(b), measure=measure)[j]
+    with pytest.raises(ValueError, match="one per channel"):
+        c.pseudo_damage_each(betas[:3])

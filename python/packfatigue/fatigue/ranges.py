@@ -65,17 +65,44 @@ class CycleRanges:
         float64 is refused with `DamageOverflowError`, as there."""
         b = check_beta(beta)
         measure = choice(measure, "measure", MEASURES)  # type: ignore[assignment]
-        scale = 1.0 if measure == "range" else 2.0**-b
-        with np.errstate(invalid="ignore", over="ignore"):  # inf * 0: redone below
-            out = self._core.damage(b, 1.0) * scale
+        out = self._core.damage(b, 1.0)
         if measure == "amplitude":  # the amplitudes themselves: S / 2 may fit where S**beta does not
+            scale = 2.0**-b
+            with np.errstate(invalid="ignore", over="ignore"):  # inf * 0: redone below
+                out = out * scale
             redo = ~np.isfinite(out) | (scale < TINY)
             if redo.any():
                 out = np.where(redo, self._core.damage(b, 0.5), out)
+        if np.isfinite(out).all():  # the common case, without a loop over the channels
+            return float(out[0]) if self._one else out
         for c in np.flatnonzero(~np.isfinite(out)):
             check_damage(out[c], self.max_range[c], b, measure=measure, repeats=self.repeats,
                          channel=None if self._one else int(c))
         return float(out[0]) if self._one else out
+
+
+    def pseudo_damage_each(self, betas: npt.ArrayLike, *, measure: Measure = "range") -> np.ndarray:
+        """Channel ``i``'s pseudo-damage at its own exponent ``betas[i]``:
+        `pseudo_damage` of that channel at that beta, to the bit (one pass
+        for every channel, as a search over beta per channel needs).
+        Refused as there: a damage that does not fit a float64."""
+        b = np.array([check_beta(v) for v in np.atleast_1d(np.asarray(betas, dtype=np.float64))])
+        n = len(self.max_range)
+        if b.size != n:
+            raise ValueError(f"{b.size} exponents for {n} channels; give one per channel")
+        measure = choice(measure, "measure", MEASURES)  # type: ignore[assignment]
+        out = self._core.damage_each(b, 1.0)
+        if measure == "amplitude":
+            scale = 2.0**-b
+            with np.errstate(invalid="ignore", over="ignore"):
+                out = out * scale
+            redo = ~np.isfinite(out) | (scale < TINY)
+            if redo.any():
+                out = np.where(redo, self._core.damage_each(b, 0.5), out)
+        for c in np.flatnonzero(~np.isfinite(out)):
+            check_damage(out[c], self.max_range[c], float(b[c]), measure=measure,
+                         repeats=self.repeats, channel=None if self._one else int(c))
+        return out
 
 
 def cycle_ranges(

@@ -151,28 +151,52 @@ def flip_betas(loads: Sequence[Load], shaker: str, beta: float, measure: str, re
 
     grid = np.linspace(beta_range[0], beta_range[1], 23)  # steps of 0.5, then bisection
     vals = np.vstack([log_ratio(float(b)) for b in grid])  # (n_beta, n_nodes)
-    out: list[float | None] = []
-    for j in range(vals.shape[1]):
+    n = vals.shape[1]
+    lo, hi, flo = np.zeros(n), np.zeros(n), np.zeros(n)
+    found = np.zeros(n, dtype=bool)
+    for j in range(n):
         col = vals[:, j]
         ok = np.isfinite(col)
         cross = [k for k in range(len(grid) - 1)
                  if ok[k] and ok[k + 1] and (col[k] == 0 or col[k] * col[k + 1] < 0)]
-        if not cross:
-            out.append(None)
-            continue
-        k = min(cross, key=lambda k: abs(0.5 * (grid[k] + grid[k + 1]) - beta))
-        lo, hi, flo = float(grid[k]), float(grid[k + 1]), float(col[k])
-        for _ in range(40):  # bisection to 1e-3 (the ratio is smooth in beta)
-            if hi - lo < 1e-3:
-                break
-            mid = 0.5 * (lo + hi)
-            fm = float(log_ratio(mid)[j])
-            if (fm < 0) == (flo < 0):
-                lo, flo = mid, fm
-            else:
-                hi = mid
-        out.append(round(0.5 * (lo + hi), 3))
-    return out
+        if cross:
+            k = min(cross, key=lambda k: abs(0.5 * (grid[k] + grid[k + 1]) - beta))
+            lo[j], hi[j], flo[j], found[j] = grid[k], grid[k + 1], col[k], True
+    # bisection to 1e-3 (the ratio is smooth in beta), every node in the same
+    # pass: each node's own midpoints, each load's nodes counted at once
+    # (`_damage_each`), the same steps and bits as one node after another
+    for _ in range(40):
+        todo = found & (hi - lo >= 1e-3)
+        if not todo.any():
+            break
+        mid = np.where(todo, 0.5 * (lo + hi), np.where(found, lo, beta))
+        v = _damage_each(roads, mid, todo, measure, residue).sum(axis=0)
+        s = _damage_each(sh, mid, todo, measure, residue).sum(axis=0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fm = np.log(v) - np.log(s)
+        same = (fm < 0) == (flo < 0)
+        lo, flo = np.where(todo & same, mid, lo), np.where(todo & same, fm, flo)
+        hi = np.where(todo & ~same, mid, hi)
+    return [round(0.5 * (float(a) + float(b)), 3) if f else None for a, b, f in zip(lo, hi, found)]
+
+
+def _damage_each(loads: Sequence[Load], betas: np.ndarray, wanted: np.ndarray, measure: str,
+                 residue: str) -> np.ndarray:
+    """(n_loads, n_nodes): each load's pseudo-damage at node ``j`` for the
+    exponent ``betas[j]``, repeated to the target: column ``j`` is
+    ``_damage_at(loads, betas[j])``'s, to the bit, for every ``wanted`` node
+    (inf where a node's damage at its beta overflows, as there)."""
+    rows = []
+    for ld in loads:
+        c = ld.cycle_ranges(residue, ld.repetitions)
+        try:
+            rows.append(np.atleast_1d(c.pseudo_damage_each(betas, measure=measure)))  # type: ignore[arg-type]
+        except DamageOverflowError:  # rare: each wanted node as `_damage_at` counts it
+            row = np.full(betas.size, np.inf)
+            for j in np.flatnonzero(wanted):
+                row[j] = _damage_at([ld], float(betas[j]), measure, residue)[0, j]
+            rows.append(row)
+    return np.vstack(rows)
 
 
 def fds_criterion(fds: pl.DataFrame | None, test: str) -> dict[int, tuple[float, float]]:

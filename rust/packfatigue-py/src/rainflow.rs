@@ -254,6 +254,10 @@ struct PyCycleRanges {
     channels: Vec<CycleRanges>,
 }
 
+/// Cycles kept below which [`PyCycleRanges::damage`] sums the channels on
+/// this thread.
+const PARALLEL_CYCLES: usize = 1 << 18;
+
 #[pymethods]
 impl PyCycleRanges {
     #[new]
@@ -279,9 +283,47 @@ impl PyCycleRanges {
     /// The damage of each channel, `sum (w n) (scale S)^beta`.
     fn damage<'py>(&self, py: Python<'py>, beta: f64, scale: f64) -> Result<Bound<'py, PyArray1<f64>>> {
         let ch = &self.channels;
+        // the channels on the cores only when there is enough to share: for
+        // a few thousand cycles waking the pool cost several times the sum
+        // (the verdict's search over beta asks for thousands of them); each
+        // channel's sum is the same either way
+        let total: usize = ch.iter().map(|c| c.len()).sum();
         let d = detach(py, || {
-            ch.par_iter()
-                .map(|c| c.damage(beta, scale))
+            if total < PARALLEL_CYCLES {
+                ch.iter()
+                    .map(|c| c.damage(beta, scale))
+                    .collect::<std::result::Result<Vec<f64>, _>>()
+            } else {
+                ch.par_iter()
+                    .map(|c| c.damage(beta, scale))
+                    .collect::<std::result::Result<Vec<f64>, _>>()
+            }
+        })?;
+        Ok(d.into_pyarray(py))
+    }
+
+    /// The damage of channel `i` at its own exponent `betas[i]`,
+    /// `sum (w n) (scale S)^betas[i]`: the same sum as [`Self::damage`] at
+    /// that exponent (the verdict's search over beta, every node at once).
+    fn damage_each<'py>(
+        &self,
+        py: Python<'py>,
+        betas: PyReadonlyArray1<'py, f64>,
+        scale: f64,
+    ) -> Result<Bound<'py, PyArray1<f64>>> {
+        let b = betas.as_slice()?.to_vec();
+        let ch = &self.channels;
+        if b.len() != ch.len() {
+            return Err(Error::Value(format!(
+                "{} exponents for {} channels; give one per channel",
+                b.len(),
+                ch.len()
+            )));
+        }
+        let d = detach(py, || {
+            ch.iter()
+                .zip(&b)
+                .map(|(c, &beta)| c.damage(beta, scale))
                 .collect::<std::result::Result<Vec<f64>, _>>()
         })?;
         Ok(d.into_pyarray(py))
