@@ -123,7 +123,7 @@ def main() -> None:
         if ref in rows:
             q = [w / rw for (w, _), (rw, _) in zip(rows[n], rows[ref])]
             ratio = f", {statistics.median(q):.2f}x the wall of '{ref}' (median within a round)"
-        print(f"{n}: wall {min(walls):.2f}-{max(walls):.2f} s{ratio}")
+        print(f"{n}: wall {min(walls):.2f}-{max(walls):.2f} s (median {statistics.median(walls):.2f}){ratio}")
         for k in rows[n][0][1]:
             v = [s[k] for _, s in rows[n]]
             share = [100.0 * s[k] / s["total"] for _, s in rows[n]] if k != "total" else []
