@@ -113,3 +113,21 @@ def test_the_import_check_sees_a_heavy_import(tmp_path):
     # the check must be able to fail: a rainflow table is a polars DataFrame
     assert "polars" in _loaded_after("import packfatigue as pf; pf.rainflow([0.0, 1.0, 0.0])",
                                      tmp_path)
+
+
+def test_the_plot_worker_starts_before_the_study_imports_anything_heavy(tmp_path):
+    """`packfatigue run` starts its plot worker from `packfatigue.study`
+    before the study's own imports (so the worker's overlap them): the
+    package and `plot_worker` load no heavy library, and numpy neither;
+    the study's names and submodules still resolve on first use."""
+    assert _loaded_after("import packfatigue.study.plot_worker", tmp_path) == []
+    out = _run("""
+        import sys
+        import packfatigue.study as s
+        assert "numpy" not in sys.modules
+        from packfatigue.study import Study, StudyError
+        assert s.config.DEFAULT_TOML and s.Study is Study
+        print(sorted(set(s.__all__) - set(dir(s))))
+        """, tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"

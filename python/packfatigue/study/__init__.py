@@ -16,6 +16,7 @@ pseudo-damage for the same usage, from one configuration (TOML or dict).
 from __future__ import annotations
 
 import importlib
+import importlib.util
 from typing import TYPE_CHECKING, Any
 
 # The names are imported on first use (PEP 562, as the package root does):
@@ -53,6 +54,8 @@ def __getattr__(name: str) -> Any:
     """Import a public name on first use and keep it (PEP 562)."""
     home = _HOME.get(name)
     if home is None:
+        if not name.startswith("_") and importlib.util.find_spec(f"{__name__}.{name}") is not None:
+            return importlib.import_module(f".{name}", __name__)  # a submodule, as before
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     value = getattr(importlib.import_module(home, __name__), name)
     globals()[name] = value
