@@ -182,9 +182,10 @@ def _rainflow_node(res: PlotSource, j: int,
     from matplotlib.ticker import LogFormatter, LogLocator, MaxNLocator
 
     counts, er, em = data
+    shape = counts[0].shape if counts else (1, 1)
     kept = style.KEPT.get("rainflow")
-    if kept is None or kept[0] is not res or kept[1][0] != counts[0].shape:
-        kept = (res, _rainflow_figure(res, counts[0].shape if counts else (1, 1)))
+    if kept is None or kept[0] is not res or kept[1][0] != shape:
+        kept = (res, _rainflow_figure(res, shape))
         style.KEPT["rainflow"] = kept
     (nr, nm), fig, ax, im, cb, (rows, cols, gx, gy) = kept[1]
     pos = [c[c > 0] for c in counts]
