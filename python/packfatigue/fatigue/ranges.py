@@ -64,22 +64,8 @@ class CycleRanges:
         one value per channel for a 2-D load). A damage that does not fit a
         float64 is refused with `DamageOverflowError`, as there."""
         b = check_beta(beta)
-        measure = choice(measure, "measure", MEASURES)  # type: ignore[assignment]
-        out = self._core.damage(b, 1.0)
-        if measure == "amplitude":  # the amplitudes themselves: S / 2 may fit where S**beta does not
-            scale = 2.0**-b
-            with np.errstate(invalid="ignore", over="ignore"):  # inf * 0: redone below
-                out = out * scale
-            redo = ~np.isfinite(out) | (scale < TINY)
-            if redo.any():
-                out = np.where(redo, self._core.damage(b, 0.5), out)
-        if np.isfinite(out).all():  # the common case, without a loop over the channels
-            return float(out[0]) if self._one else out
-        for c in np.flatnonzero(~np.isfinite(out)):
-            check_damage(out[c], self.max_range[c], b, measure=measure, repeats=self.repeats,
-                         channel=None if self._one else int(c))
+        out = self._checked(b, measure, lambda scale: self._core.damage(b, scale))
         return float(out[0]) if self._one else out
-
 
     def pseudo_damage_each(self, betas: npt.ArrayLike, *, measure: Measure = "range") -> np.ndarray:
         """Channel ``i``'s pseudo-damage at its own exponent ``betas[i]``:
@@ -90,18 +76,26 @@ class CycleRanges:
         n = len(self.max_range)
         if b.size != n:
             raise ValueError(f"{b.size} exponents for {n} channels; give one per channel")
-        measure = choice(measure, "measure", MEASURES)  # type: ignore[assignment]
-        out = self._core.damage_each(b, 1.0)
-        if measure == "amplitude":
+        return self._checked(b, measure, lambda scale: self._core.damage_each(b, scale))
+
+    def _checked(self, b: Any, measure: str, damage: Any) -> np.ndarray:
+        """The channels' damages ``damage(scale)`` (scale 1 for ranges) at
+        the exponent(s) ``b`` in ``measure``, refused where one does not fit
+        a float64: what `pseudo_damage` and `pseudo_damage_each` share."""
+        measure = choice(measure, "measure", MEASURES)
+        out = damage(1.0)
+        if measure == "amplitude":  # the amplitudes themselves: S / 2 may fit where S**beta does not
             scale = 2.0**-b
-            with np.errstate(invalid="ignore", over="ignore"):
+            with np.errstate(invalid="ignore", over="ignore"):  # inf * 0: redone below
                 out = out * scale
             redo = ~np.isfinite(out) | (scale < TINY)
             if redo.any():
-                out = np.where(redo, self._core.damage_each(b, 0.5), out)
-        for c in np.flatnonzero(~np.isfinite(out)):
-            check_damage(out[c], self.max_range[c], float(b[c]), measure=measure,
-                         repeats=self.repeats, channel=None if self._one else int(c))
+                out = np.where(redo, damage(0.5), out)
+        if not np.isfinite(out).all():
+            bs = np.broadcast_to(b, out.shape)
+            for c in np.flatnonzero(~np.isfinite(out)):
+                check_damage(out[c], self.max_range[c], float(bs[c]), measure=measure,  # type: ignore[arg-type]
+                             repeats=self.repeats, channel=None if self._one else int(c))
         return out
 
 
